@@ -1,0 +1,24 @@
+//! Robot bodies: their parameter types and the random samplers of the training distribution.
+
+mod wheeled;
+
+pub use wheeled::{WheeledBody, WheeledShape};
+
+use rand::Rng;
+
+/// A draw from `[lo, hi]`, uniform in the logarithm: the right prior for scale parameters such
+/// as mass and acceleration that span more than an order of magnitude.
+pub fn log_uniform(rng: &mut impl Rng, [lo, hi]: [f32; 2]) -> f32 {
+    if lo >= hi {
+        return lo;
+    }
+    (rng.random_range(lo.ln()..=hi.ln())).exp()
+}
+
+/// A uniform draw from `[lo, hi]` (a degenerate range gives `lo`).
+pub fn uniform(rng: &mut impl Rng, [lo, hi]: [f32; 2]) -> f32 {
+    if lo >= hi {
+        return lo;
+    }
+    rng.random_range(lo..=hi)
+}

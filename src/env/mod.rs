@@ -1,0 +1,169 @@
+//! `VecEnv`: N wheeled environments stepped in parallel with rayon, each with its own rapier
+//! world and random stream, writing its observations into one preallocated row-major buffer.
+//! An env that ends its episode resets itself in the same step, so its row then holds the first
+//! observation of the next episode; `infos` says how the last one ended.
+
+mod slot;
+
+use crate::config::WheelConfig;
+use crate::embodiment::WheeledBody;
+use crate::obs::SensorLayout;
+use crate::sensors::HeightScan;
+use crate::task::{Episode, Outcome};
+use crate::terrain::{Subfield, TerrainGrid};
+use rayon::prelude::*;
+use slot::{Context, Slot};
+use std::sync::Arc;
+
+/// Where the 128 unified rays come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RaySource {
+    /// Sphere tracing on the rasters (training).
+    Fast,
+    /// The depth camera, raycast in rapier and converted by §IV-B1 (evaluation).
+    Camera,
+}
+
+/// What one env's last control step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepInfo {
+    /// How the episode ended, or `Running`.
+    pub outcome: Outcome,
+    /// The body touched an obstacle during the step.
+    pub collided: bool,
+    /// At an episode's end: within the goal tolerance of the goal.
+    pub success: bool,
+    /// At an episode's end: its final distance to the goal, m.
+    pub final_distance: f32,
+}
+
+/// N environments of one configuration.
+pub struct VecEnv {
+    ctx: Context,
+    slots: Vec<Slot>,
+    obs: Vec<f32>,
+    infos: Vec<StepInfo>,
+}
+
+impl VecEnv {
+    /// Builds `cfg.env.num_envs` envs on a freshly generated terrain.
+    pub fn new(cfg: &WheelConfig, rays: RaySource) -> Self {
+        let terrain = Arc::new(TerrainGrid::generate(&cfg.terrain, cfg.sensors.ground_threshold));
+        Self::with_terrain(cfg, terrain, rays)
+    }
+
+    /// Builds the envs on a given terrain (shared between env sets, or hand-made in tests).
+    /// Env `i` draws its body and every later random number from stream `i` of the seed, and
+    /// starts on level `i mod (initial_level_max + 1)`.
+    pub fn with_terrain(cfg: &WheelConfig, terrain: Arc<TerrainGrid>, rays: RaySource) -> Self {
+        let scan = HeightScan::new(&cfg.sensors.height_scan);
+        let layout = SensorLayout::wheeled(scan.len());
+        let ctx = Context {
+            cfg: cfg.clone(),
+            terrain,
+            scan,
+            layout,
+            rays,
+            max_steps: cfg.episode_steps(),
+        };
+        let n = cfg.env.num_envs;
+        let levels = (cfg.terrain.initial_level_max + 1).min(ctx.terrain.rows);
+        let cols = ctx.terrain.cols;
+        let slots: Vec<Slot> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let subfield = ctx.terrain.index(i % levels, (i / levels) % cols);
+                Slot::new(&ctx, i as u64, subfield)
+            })
+            .collect();
+        let mut env = VecEnv {
+            obs: vec![0.0; n * ctx.layout.len],
+            infos: vec![StepInfo::default(); n],
+            ctx,
+            slots,
+        };
+        env.reset_all();
+        env
+    }
+
+    /// Starts a new episode in every env.
+    pub fn reset_all(&mut self) {
+        let ctx = &self.ctx;
+        self.slots
+            .par_iter_mut()
+            .zip(self.obs.par_chunks_mut(ctx.layout.len))
+            .for_each(|(slot, row)| {
+                slot.reset(ctx);
+                slot.observe(ctx, row);
+            });
+        self.infos.fill(StepInfo::default());
+    }
+
+    /// One control step of every env; `actions` holds N commands `(v, ω)` in m/s and rad/s,
+    /// clipped to each body's limits.
+    pub fn step(&mut self, actions: &[f32]) {
+        assert_eq!(actions.len(), 2 * self.slots.len(), "one (v, ω) per env");
+        let ctx = &self.ctx;
+        self.slots
+            .par_iter_mut()
+            .zip(self.obs.par_chunks_mut(ctx.layout.len))
+            .zip(self.infos.par_iter_mut())
+            .zip(actions.par_chunks(2))
+            .for_each(|(((slot, row), info), a)| {
+                *info = slot.step(ctx, (a[0], a[1]));
+                slot.observe(ctx, row);
+            });
+    }
+
+    pub fn num_envs(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The layout of one observation row.
+    pub fn layout(&self) -> &SensorLayout {
+        &self.ctx.layout
+    }
+
+    /// All observation rows, `num_envs × layout().len`.
+    pub fn obs(&self) -> &[f32] {
+        &self.obs
+    }
+
+    /// How each env's last step went.
+    pub fn infos(&self) -> &[StepInfo] {
+        &self.infos
+    }
+
+    pub fn terrain(&self) -> &TerrainGrid {
+        &self.ctx.terrain
+    }
+
+    /// The height-scan points in the base frame.
+    pub fn height_scan(&self) -> &HeightScan {
+        &self.ctx.scan
+    }
+
+    /// Env `i`'s body, pose `(x, y, yaw)` in its subfield, subfield and episode.
+    pub fn body(&self, i: usize) -> &WheeledBody {
+        self.slots[i].sim.body()
+    }
+
+    pub fn pose(&self, i: usize) -> (f32, f32, f32) {
+        self.slots[i].sim.pose()
+    }
+
+    pub fn subfield(&self, i: usize) -> &Subfield {
+        &self.ctx.terrain.subfields[self.slots[i].subfield]
+    }
+
+    pub fn episode(&self, i: usize) -> &Episode {
+        &self.slots[i].episode
+    }
+
+    /// The horizontal origin of env `i`'s rays (its camera) in subfield coordinates.
+    pub fn ray_origin(&self, i: usize) -> (f32, f32) {
+        let s = &self.slots[i];
+        let p = s.ray_pose(s.sim.pose());
+        (p.0, p.1)
+    }
+}

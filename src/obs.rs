@@ -1,0 +1,91 @@
+//! Observation layouts, defined once with named offsets.
+//!
+//! The unified ray format (paper §IV-B1) is fixed: 128 bearings evenly spaced over a 90°
+//! field of view, ray `i` at bearing `−45° + 90°·(i + ½)/128` (counter-clockwise from the base's
+//! x axis, so ray 0 looks right), each the horizontal distance to the nearest obstacle clamped
+//! to 0.2–8 m.
+
+use std::f32::consts::FRAC_PI_2;
+use std::ops::Range;
+
+/// Rays in the unified format.
+pub const RAYS: usize = 128;
+/// Their horizontal field of view, rad.
+pub const RAY_FOV: f32 = FRAC_PI_2;
+/// Their clamp, m.
+pub const RAY_MIN: f32 = 0.2;
+pub const RAY_MAX: f32 = 8.0;
+/// Wheeled proprioception: (v, ω) in the base frame.
+pub const WHEELED_PROPRIO: usize = 2;
+
+/// Bearing of unified ray `i`, rad.
+pub fn ray_bearing(i: usize) -> f32 {
+    -0.5 * RAY_FOV + RAY_FOV * (i as f32 + 0.5) / RAYS as f32
+}
+
+/// The unified ray whose bin holds `bearing`, if it lies in the field of view.
+pub fn ray_bin(bearing: f32) -> Option<usize> {
+    let u = (bearing + 0.5 * RAY_FOV) / RAY_FOV * RAYS as f32;
+    (u >= 0.0 && u < RAYS as f32).then_some(u as usize)
+}
+
+/// What the vectorised environment writes per env and control step, one row of `len` floats:
+/// proprioception, the goal in the base frame, the reference speed, the remaining time
+/// λ_t = 1 − t/T, the 128 unified rays, and the privileged height scan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SensorLayout {
+    pub proprio: Range<usize>,
+    pub goal: Range<usize>,
+    pub v_ref: usize,
+    pub time_left: usize,
+    pub rays: Range<usize>,
+    pub height_scan: Range<usize>,
+    pub len: usize,
+}
+
+impl SensorLayout {
+    /// The wheeled layout with a height scan of `scan_points` points.
+    pub fn wheeled(scan_points: usize) -> Self {
+        let proprio = 0..WHEELED_PROPRIO;
+        let goal = proprio.end..proprio.end + 2;
+        let v_ref = goal.end;
+        let time_left = v_ref + 1;
+        let rays = time_left + 1..time_left + 1 + RAYS;
+        let height_scan = rays.end..rays.end + scan_points;
+        let len = height_scan.end;
+        SensorLayout {
+            proprio,
+            goal,
+            v_ref,
+            time_left,
+            rays,
+            height_scan,
+            len,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wheeled_layout_sizes_and_offsets() {
+        let l = SensorLayout::wheeled(17 * 11);
+        assert_eq!(l.proprio, 0..2);
+        assert_eq!(l.goal, 2..4);
+        assert_eq!((l.v_ref, l.time_left), (4, 5));
+        assert_eq!(l.rays, 6..134);
+        assert_eq!(l.height_scan, 134..321);
+        assert_eq!(l.len, 321);
+    }
+
+    #[test]
+    fn bearings_and_bins_agree() {
+        for i in 0..RAYS {
+            assert_eq!(ray_bin(ray_bearing(i)), Some(i));
+        }
+        assert!((ray_bearing(0) + ray_bearing(RAYS - 1)).abs() < 1e-6);
+        assert_eq!(ray_bin(0.8), None);
+    }
+}

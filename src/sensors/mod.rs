@@ -1,0 +1,15 @@
+//! Sensors: proprioception, the privileged height scan, a pinhole depth camera that raycasts
+//! the rapier scene, the depth-to-unified-rays conversion (§IV-B1), and the fast rays that
+//! training reads from the rasters.
+
+mod camera;
+mod fast_rays;
+mod height_scan;
+mod proprio;
+mod unify;
+
+pub use camera::{CameraMount, DepthCamera};
+pub use fast_rays::fast_rays;
+pub use height_scan::HeightScan;
+pub use proprio::wheeled_proprio;
+pub use unify::DepthToRays;

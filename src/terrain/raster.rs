@@ -1,0 +1,109 @@
+//! Height raster of one subfield and the Euclidean distance field of its obstacles: the O(1)
+//! lookups that the height scan, the fast rays and the reachability checks read instead of the
+//! physics engine.
+
+use super::edt::squared_edt;
+use super::obstacle::Obstacle;
+
+/// A square raster of `n × n` cells of edge `cell`, row-major with x fastest; cell `(i, j)`
+/// covers `[i·cell, (i+1)·cell) × [j·cell, (j+1)·cell)`.
+#[derive(Clone, Debug)]
+pub struct Raster {
+    pub n: usize,
+    pub cell: f32,
+    /// Height over the floor at each cell centre, m.
+    pub height: Vec<f32>,
+    /// Distance from each cell centre to the nearest obstacle cell centre, m (0 inside).
+    pub dist: Vec<f32>,
+}
+
+impl Raster {
+    /// Rasterises `obstacles` on a square of edge `size`; cells higher than `threshold` are
+    /// obstacle cells.
+    pub fn build(obstacles: &[Obstacle], size: f32, cell: f32, threshold: f32) -> Self {
+        let n = (size / cell).round() as usize;
+        let mut height = vec![0.0f32; n * n];
+        for o in obstacles {
+            let r = o.bounding_radius();
+            let lo = |c: f32| (((c - r) / cell).floor().max(0.0)) as usize;
+            let hi = |c: f32| (((c + r) / cell).ceil().max(0.0) as usize).min(n);
+            for j in lo(o.y)..hi(o.y) {
+                for i in lo(o.x)..hi(o.x) {
+                    let h = o.height_at((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
+                    let slot = &mut height[j * n + i];
+                    *slot = slot.max(h);
+                }
+            }
+        }
+        let occupied: Vec<bool> = height.iter().map(|&h| h > threshold).collect();
+        let dist = squared_edt(&occupied, n, n)
+            .into_iter()
+            .map(|d2| d2.sqrt() * cell)
+            .collect();
+        Raster {
+            n,
+            cell,
+            height,
+            dist,
+        }
+    }
+
+    /// Edge of the square, m.
+    pub fn size(&self) -> f32 {
+        self.n as f32 * self.cell
+    }
+
+    /// The cell holding `(x, y)`, or `None` off the raster.
+    #[inline]
+    pub fn cell_of(&self, x: f32, y: f32) -> Option<usize> {
+        let (i, j) = ((x / self.cell).floor(), (y / self.cell).floor());
+        let n = self.n as f32;
+        if i >= 0.0 && j >= 0.0 && i < n && j < n {
+            Some(j as usize * self.n + i as usize)
+        } else {
+            None
+        }
+    }
+
+    /// Bilinear height at `(x, y)`; 0 (the floor) off the raster.
+    #[inline]
+    pub fn height_at(&self, x: f32, y: f32) -> f32 {
+        let (u, v) = (x / self.cell - 0.5, y / self.cell - 0.5);
+        let (i0, j0) = (u.floor(), v.floor());
+        let (fu, fv) = (u - i0, v - j0);
+        let at = |i: f32, j: f32| {
+            let n = self.n as f32;
+            if i >= 0.0 && j >= 0.0 && i < n && j < n {
+                self.height[j as usize * self.n + i as usize]
+            } else {
+                0.0
+            }
+        };
+        let top = at(i0, j0) * (1.0 - fu) + at(i0 + 1.0, j0) * fu;
+        let bottom = at(i0, j0 + 1.0) * (1.0 - fu) + at(i0 + 1.0, j0 + 1.0) * fu;
+        top * (1.0 - fv) + bottom * fv
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terrain::ObstacleShape;
+
+    #[test]
+    fn a_box_fills_its_cells_and_the_field_measures_from_it() {
+        let b = Obstacle {
+            shape: ObstacleShape::Box { hx: 0.5, hy: 0.25 },
+            x: 5.0,
+            y: 5.0,
+            yaw: 0.0,
+            height: 0.4,
+        };
+        let r = Raster::build(&[b], 10.0, 0.05, 0.05);
+        assert_eq!(r.height_at(5.0, 5.0), 0.4);
+        assert_eq!(r.height_at(6.0, 5.0), 0.0);
+        let at = |x: f32, y: f32| r.dist[r.cell_of(x, y).unwrap()];
+        assert_eq!(at(5.2, 5.1), 0.0);
+        assert!((at(6.5, 5.0) - 1.0).abs() <= 0.05, "{}", at(6.5, 5.0));
+    }
+}
