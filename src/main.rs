@@ -1,11 +1,9 @@
+//! The `xnav` command line: one small file per subcommand under `cli/`.
+
+mod cli;
+
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    xnav_cli::run()
-}
-
-mod xnav_cli {
-    pub fn run() -> std::process::ExitCode {
-        std::process::ExitCode::SUCCESS
-    }
+    cli::main()
 }

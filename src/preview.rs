@@ -1,1 +1,205 @@
-//! placeholder
+//! `xnav preview`: a picture, from above, of the world the policies live in. The top row shows
+//! subfields of several difficulty levels (the height raster in grey, each obstacle's outline
+//! in its shape's colour: boxes blue, pyramids orange, cylinders green), the start zone, the
+//! body that starts there (red, with a heading tick) and its goal (green); on the hardest
+//! level, that body's 128 unified rays (purple) and height-scan points (red where they see an
+//! obstacle, blue on the floor). The bottom row shows sampled bodies' footprints to scale, one
+//! per 0.8 m square, darker for heavier bodies.
+
+use crate::config::WheelConfig;
+use crate::embodiment::{WheeledBody, WheeledShape};
+use crate::env::{RaySource, VecEnv};
+use crate::error::{Error, Result};
+use crate::obs::ray_bearing;
+use crate::terrain::{Obstacle, ObstacleShape, Subfield};
+use plotters::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+const PX_PER_M: f32 = 45.0;
+const GAP: i32 = 12;
+const GALLERY: usize = 16;
+const GALLERY_CELL_M: f32 = 0.8;
+
+/// Draws the preview of `cfg` into the PNG file `out`.
+pub fn draw(cfg: &WheelConfig, out: &Path) -> Result<()> {
+    let mut cfg = cfg.clone();
+    let rows = cfg.terrain.rows;
+    cfg.env.num_envs = rows;
+    cfg.terrain.initial_level_max = rows - 1;
+    let env = VecEnv::new(&cfg, RaySource::Fast);
+    let mut levels: Vec<usize> = (0..4).map(|k| k * (rows - 1) / 3).collect();
+    levels.dedup();
+
+    let field_px = (cfg.terrain.subfield_size * PX_PER_M) as i32;
+    let cell_px = field_px * levels.len() as i32 / GALLERY as i32;
+    let width = levels.len() as i32 * (field_px + GAP) + GAP;
+    let height = field_px + cell_px + 3 * GAP;
+    let fail = |e: &dyn std::fmt::Display| Error::Output {
+        file: out.to_path_buf(),
+        message: format!("cannot draw the preview: {e}"),
+    };
+    let root = BitMapBackend::new(out, (width as u32, height as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+
+    for (k, &level) in levels.iter().enumerate() {
+        let origin = (GAP + k as i32 * (field_px + GAP), GAP);
+        // Env `level` stands on the first subfield of that level (see `VecEnv::with_terrain`).
+        let show_sensors = k + 1 == levels.len();
+        draw_subfield(
+            &root,
+            &env,
+            level,
+            origin,
+            field_px,
+            show_sensors,
+            cfg.sensors.ground_threshold,
+        )
+        .map_err(|e| fail(&e))?;
+    }
+
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
+    let bodies: Vec<WheeledBody> = (0..GALLERY)
+        .map(|_| WheeledBody::sample(&cfg.embodiment, &mut rng))
+        .collect();
+    let [m_lo, m_hi] = cfg.embodiment.mass;
+    let scale = cell_px as f32 / GALLERY_CELL_M;
+    for (k, b) in bodies.iter().enumerate() {
+        let cx = GAP as f32 + (k as f32 + 0.5) * cell_px as f32;
+        let cy = (field_px + 2 * GAP) as f32 + 0.5 * cell_px as f32;
+        let shade = ((b.mass.ln() - m_lo.ln()) / (m_hi.ln() - m_lo.ln()).max(1e-6)).clamp(0.0, 1.0);
+        let grey = (200.0 - 170.0 * shade) as u8;
+        let to_px = |x: f32, y: f32| ((cx + x * scale) as i32, (cy - y * scale) as i32);
+        root.draw(&Rectangle::new(
+            [to_px(-0.5 * GALLERY_CELL_M, 0.5 * GALLERY_CELL_M), to_px(0.5 * GALLERY_CELL_M, -0.5 * GALLERY_CELL_M)],
+            RGBColor(230, 230, 230).stroke_width(1),
+        ))
+        .map_err(|e| fail(&e))?;
+        draw_body(&root, b, (0.0, 0.0, 0.0), &to_px, RGBColor(grey, grey, grey)).map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+type DrawResult<'a> = std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
+
+fn draw_subfield<'a>(
+    root: &Area<'a>,
+    env: &VecEnv,
+    i: usize,
+    (ox, oy): (i32, i32),
+    field_px: i32,
+    show_sensors: bool,
+    threshold: f32,
+) -> DrawResult<'a> {
+    let field: &Subfield = env.subfield(i);
+    let size = field.size();
+    let s = field_px as f32 / size;
+    // A sub-area per subfield clips what reaches past its edges.
+    let root = &root.clone().shrink((ox, oy), (field_px as u32, field_px as u32));
+    let to_px = move |x: f32, y: f32| ((x * s) as i32, ((size - y) * s) as i32);
+
+    let r = &field.raster;
+    for py in 0..field_px {
+        for px in 0..field_px {
+            let (x, y) = ((px as f32 + 0.5) / s, size - (py as f32 + 0.5) / s);
+            let h = r.height_at(x, y);
+            let g = (245.0 - 150.0 * (h / 1.0).min(1.0)) as u8;
+            root.draw_pixel((px, py), &RGBColor(g, g, g))?;
+        }
+    }
+    root.draw(&Rectangle::new([(0, 0), (field_px - 1, field_px - 1)], BLACK.stroke_width(1)))?;
+    for o in &field.obstacles {
+        draw_obstacle(root, o, &to_px)?;
+    }
+    let c = 0.5 * size;
+    let ring: Vec<(i32, i32)> = (0..=64)
+        .map(|k| {
+            let a = k as f32 / 64.0 * std::f32::consts::TAU;
+            let rad = field.start_radius();
+            to_px(c + rad * a.cos(), c + rad * a.sin())
+        })
+        .collect();
+    root.draw(&PathElement::new(ring, RGBColor(120, 120, 120).stroke_width(1)))?;
+
+    let pose = env.pose(i);
+    let goal = env.episode(i).goal;
+    let (gx, gy) = to_px(goal.0, goal.1);
+    root.draw(&Cross::new((gx, gy), 7, GREEN.stroke_width(3)))?;
+    root.draw(&PathElement::new(vec![to_px(pose.0, pose.1), (gx, gy)], GREEN.mix(0.4).stroke_width(1)))?;
+
+    if show_sensors {
+        let layout = env.layout();
+        let row = &env.obs()[i * layout.len..(i + 1) * layout.len];
+        let (rx, ry) = env.ray_origin(i);
+        for (k, d) in row[layout.rays.clone()].iter().enumerate() {
+            let a = pose.2 + ray_bearing(k);
+            let end = to_px(rx + d * a.cos(), ry + d * a.sin());
+            root.draw(&PathElement::new(vec![to_px(rx, ry), end], RGBColor(150, 60, 200).mix(0.6)))?;
+        }
+        let (sn, cs) = pose.2.sin_cos();
+        for (h, &(px, py)) in row[layout.height_scan.clone()].iter().zip(env.height_scan().points()) {
+            let (x, y) = (pose.0 + cs * px - sn * py, pose.1 + sn * px + cs * py);
+            let colour = if *h > threshold { RED } else { BLUE };
+            root.draw(&Circle::new(to_px(x, y), 1, colour.filled()))?;
+        }
+    }
+    draw_body(root, env.body(i), pose, &to_px, RED)
+}
+
+fn draw_obstacle<'a>(root: &Area<'a>, o: &Obstacle, to_px: &impl Fn(f32, f32) -> (i32, i32)) -> DrawResult<'a> {
+    let (s, c) = o.yaw.sin_cos();
+    let corners = |hx: f32, hy: f32| -> Vec<(i32, i32)> {
+        [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)]
+            .iter()
+            .map(|&(u, v)| to_px(o.x + c * u - s * v, o.y + s * u + c * v))
+            .collect()
+    };
+    match o.shape {
+        ObstacleShape::Box { hx, hy } => root.draw(&PathElement::new(corners(hx, hy), BLUE.stroke_width(2))),
+        ObstacleShape::Pyramid { hx, hy } => {
+            let ring = corners(hx, hy);
+            root.draw(&PathElement::new(ring.clone(), RGBColor(240, 140, 0).stroke_width(2)))?;
+            let apex = to_px(o.x, o.y);
+            for p in &ring[..4] {
+                root.draw(&PathElement::new(vec![*p, apex], RGBColor(240, 140, 0).stroke_width(1)))?;
+            }
+            Ok(())
+        }
+        ObstacleShape::Cylinder { radius } => {
+            let ring: Vec<(i32, i32)> = (0..=32)
+                .map(|k| {
+                    let a = k as f32 / 32.0 * std::f32::consts::TAU;
+                    to_px(o.x + radius * a.cos(), o.y + radius * a.sin())
+                })
+                .collect();
+            root.draw(&PathElement::new(ring, RGBColor(0, 150, 60).stroke_width(2)))
+        }
+    }
+}
+
+fn draw_body<'a>(
+    root: &Area<'a>,
+    b: &WheeledBody,
+    (x, y, yaw): (f32, f32, f32),
+    to_px: &impl Fn(f32, f32) -> (i32, i32),
+    colour: RGBColor,
+) -> DrawResult<'a> {
+    let (s, c) = yaw.sin_cos();
+    let at = |u: f32, v: f32| to_px(x + c * u - s * v, y + s * u + c * v);
+    let outline: Vec<(i32, i32)> = match b.shape {
+        WheeledShape::Box => {
+            let (hx, hy) = (0.5 * b.length, 0.5 * b.width);
+            vec![at(-hx, -hy), at(hx, -hy), at(hx, hy), at(-hx, hy)]
+        }
+        WheeledShape::Cylinder => (0..32)
+            .map(|k| {
+                let a = k as f32 / 32.0 * std::f32::consts::TAU;
+                at(0.5 * b.length * a.cos(), 0.5 * b.length * a.sin())
+            })
+            .collect(),
+    };
+    root.draw(&Polygon::new(outline, colour.mix(0.8).filled()))?;
+    root.draw(&PathElement::new(vec![at(0.0, 0.0), at(0.5 * b.length + 0.1, 0.0)], BLACK.stroke_width(2)))
+}

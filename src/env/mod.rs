@@ -53,8 +53,9 @@ impl VecEnv {
     }
 
     /// Builds the envs on a given terrain (shared between env sets, or hand-made in tests).
-    /// Env `i` draws its body and every later random number from stream `i` of the seed, and
-    /// starts on level `i mod (initial_level_max + 1)`.
+    /// Env `i` draws its body and every later random number from stream `i` of the seed. The
+    /// envs are spread evenly over the subfields of levels `0..=initial_level_max`, neighbours
+    /// sharing a subfield, so that the threads' caches hold the rasters they read.
     pub fn with_terrain(cfg: &WheelConfig, terrain: Arc<TerrainGrid>, rays: RaySource) -> Self {
         let scan = HeightScan::new(&cfg.sensors.height_scan);
         let layout = SensorLayout::wheeled(scan.len());
@@ -69,11 +70,12 @@ impl VecEnv {
         let n = cfg.env.num_envs;
         let levels = (cfg.terrain.initial_level_max + 1).min(ctx.terrain.rows);
         let cols = ctx.terrain.cols;
+        let fields = levels * cols;
         let slots: Vec<Slot> = (0..n)
             .into_par_iter()
             .map(|i| {
-                let subfield = ctx.terrain.index(i % levels, (i / levels) % cols);
-                Slot::new(&ctx, i as u64, subfield)
+                let k = i * fields / n;
+                Slot::new(&ctx, i as u64, ctx.terrain.index(k / cols, k % cols))
             })
             .collect();
         let mut env = VecEnv {

@@ -57,12 +57,14 @@ impl Slot {
             cfg.env.physics_substeps,
         );
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
-        let camera = DepthCamera::from_config(&cfg.sensors.camera, body.length, body.height);
-        let mount = camera.mount;
-        let camera = (ctx.rays == RaySource::Camera).then(|| Camera {
-            unify: DepthToRays::new(&camera, cfg.sensors.ground_threshold),
-            depth: vec![0.0; camera.width * camera.height],
-            camera,
+        let mount = CameraMount::from_config(&cfg.sensors.camera, body.length, body.height);
+        let camera = (ctx.rays == RaySource::Camera).then(|| {
+            let camera = DepthCamera::from_config(&cfg.sensors.camera, body.length, body.height);
+            Camera {
+                unify: DepthToRays::new(&camera, cfg.sensors.ground_threshold),
+                depth: vec![0.0; camera.width * camera.height],
+                camera,
+            }
         });
         Slot {
             rng,

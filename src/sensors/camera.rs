@@ -16,6 +16,19 @@ pub struct CameraMount {
     pub pitch: f32,
 }
 
+impl CameraMount {
+    /// The configured mount: `mount_back` behind the front face and `mount_up` above the top
+    /// of a body of `length` and `height`, on its centre line.
+    pub fn from_config(cfg: &CameraConfig, length: f32, height: f32) -> Self {
+        CameraMount {
+            x: 0.5 * length - cfg.mount_back,
+            y: 0.0,
+            z: height + cfg.mount_up,
+            pitch: cfg.pitch_deg.to_radians(),
+        }
+    }
+}
+
 /// Intrinsics, mount and per-pixel ray directions of one camera.
 #[derive(Clone, Debug)]
 pub struct DepthCamera {
@@ -67,21 +80,14 @@ impl DepthCamera {
         }
     }
 
-    /// The configured camera mounted `mount_back` behind the front face and `mount_up` above
-    /// the top of a body of `length` and `height`.
+    /// The configured camera on a body of `length` and `height`.
     pub fn from_config(cfg: &CameraConfig, length: f32, height: f32) -> Self {
-        let mount = CameraMount {
-            x: 0.5 * length - cfg.mount_back,
-            y: 0.0,
-            z: height + cfg.mount_up,
-            pitch: cfg.pitch_deg.to_radians(),
-        };
         DepthCamera::new(
             cfg.width,
             cfg.height,
             cfg.hfov_deg.to_radians(),
             [cfg.min_range, cfg.max_range],
-            mount,
+            CameraMount::from_config(cfg, length, height),
         )
     }
 

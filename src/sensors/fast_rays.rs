@@ -4,43 +4,80 @@
 //!
 //! The distance field holds distances between cell centres; a point in a cell whose centre is
 //! `d` from the nearest obstacle centre is at least `d − √2·cell` from any obstacle cell, which
-//! makes the sphere-tracing steps safe. Once that bound falls below one cell the ray walks
-//! cell by cell. The result is exact for the rasterised obstacles, so it differs from the true
+//! makes the sphere-tracing steps safe. Once that bound falls below one cell the ray walks cell
+//! by cell. The result is exact for the rasterised obstacles, so it differs from the true
 //! shapes (and from the camera) by the rasterisation: at most about one cell.
 
 use crate::obs::{ray_bearing, RAYS, RAY_MAX, RAY_MIN};
 use crate::terrain::Raster;
 use std::f32::consts::SQRT_2;
 
+/// Rays traced together: their independent raster loads overlap in the memory system, which
+/// is what bounds the tracer (the rasters of many subfields do not fit in a core's cache).
+const LANES: usize = 8;
+
 /// Writes the 128 unified rays seen from `(x, y)` with heading `yaw` into `out`.
 pub fn fast_rays(raster: &Raster, (x, y, yaw): (f32, f32, f32), out: &mut [f32]) {
-    for (i, o) in out.iter_mut().enumerate().take(RAYS) {
-        let (s, c) = (yaw + ray_bearing(i)).sin_cos();
-        *o = trace(raster, x, y, c, s, RAY_MAX).clamp(RAY_MIN, RAY_MAX);
+    for (g, chunk) in out[..RAYS].chunks_mut(LANES).enumerate() {
+        let mut rays = [Ray::default(); LANES];
+        for (k, r) in rays.iter_mut().enumerate().take(chunk.len()) {
+            let (s, c) = (yaw + ray_bearing(g * LANES + k)).sin_cos();
+            *r = Ray {
+                dx: c,
+                dy: s,
+                t: 0.0,
+                live: true,
+            };
+        }
+        let mut live = chunk.len();
+        while live > 0 {
+            for r in rays.iter_mut().take(chunk.len()) {
+                if r.live && !r.advance(raster, x, y, RAY_MAX) {
+                    r.live = false;
+                    live -= 1;
+                }
+            }
+        }
+        for (o, r) in chunk.iter_mut().zip(&rays) {
+            *o = r.t.clamp(RAY_MIN, RAY_MAX);
+        }
     }
 }
 
-/// Distance along the unit direction `(dx, dy)` from `(ox, oy)` to the first obstacle cell, or
-/// `max` when there is none within it.
-fn trace(raster: &Raster, ox: f32, oy: f32, dx: f32, dy: f32, max: f32) -> f32 {
-    let h = raster.cell;
-    let size = raster.size();
-    let margin = SQRT_2 * h;
-    let mut t = 0.0f32;
-    while t < max {
-        let (px, py) = (ox + t * dx, oy + t * dy);
-        if !(px >= 0.0 && py >= 0.0 && px < size && py < size) {
-            return max;
+/// One ray in flight: unit direction and distance travelled.
+#[derive(Clone, Copy, Default)]
+struct Ray {
+    dx: f32,
+    dy: f32,
+    t: f32,
+    live: bool,
+}
+
+impl Ray {
+    /// One step from `(ox + t·dx, oy + t·dy)`: a safe sphere-tracing jump, or a walk to the next
+    /// cell boundary near obstacles. Returns `false` once the ray has stopped, with `t` the
+    /// distance to the first obstacle cell or `max`.
+    #[inline(always)]
+    fn advance(&mut self, raster: &Raster, ox: f32, oy: f32, max: f32) -> bool {
+        let h = raster.cell;
+        let size = raster.size();
+        let (px, py) = (ox + self.t * self.dx, oy + self.t * self.dy);
+        if self.t >= max || !(px >= 0.0 && py >= 0.0 && px < size && py < size) {
+            self.t = max;
+            return false;
         }
-        let (i, j) = ((px / h) as usize, (py / h) as usize);
-        let d = raster.dist[j.min(raster.n - 1) * raster.n + i.min(raster.n - 1)];
-        if d == 0.0 {
-            return t;
+        let (i, j) = (
+            ((px / h) as usize).min(raster.n - 1),
+            ((py / h) as usize).min(raster.n - 1),
+        );
+        let d = raster.dist[j * raster.n + i];
+        if d == 0 {
+            return false;
         }
-        let safe = d - margin;
+        let safe = d as f32 * h - SQRT_2 * h;
         if safe > h {
-            t += safe;
-            continue;
+            self.t += safe;
+            return true;
         }
         let exit = |p: f32, d: f32, k: usize| {
             if d > 0.0 {
@@ -51,9 +88,9 @@ fn trace(raster: &Raster, ox: f32, oy: f32, dx: f32, dy: f32, max: f32) -> f32 {
                 f32::INFINITY
             }
         };
-        t += exit(px, dx, i).min(exit(py, dy, j)).max(0.0) + 1e-4;
+        self.t += exit(px, self.dx, i).min(exit(py, self.dy, j)).max(0.0) + 1e-4;
+        true
     }
-    max
 }
 
 #[cfg(test)]

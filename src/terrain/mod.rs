@@ -64,6 +64,11 @@ impl Subfield {
         self.raster.size()
     }
 
+    /// Radius of the obstacle-free start zone around the centre, m.
+    pub fn start_radius(&self) -> f32 {
+        self.start_radius
+    }
+
     /// Whether `(x, y)` lies on the subfield.
     pub fn contains(&self, x: f32, y: f32) -> bool {
         (0.0..self.size()).contains(&x) && (0.0..self.size()).contains(&y)

@@ -13,8 +13,10 @@ pub struct Raster {
     pub cell: f32,
     /// Height over the floor at each cell centre, m.
     pub height: Vec<f32>,
-    /// Distance from each cell centre to the nearest obstacle cell centre, m (0 inside).
-    pub dist: Vec<f32>,
+    /// Distance from each cell centre to the nearest obstacle cell centre in whole cells,
+    /// rounded down and capped at 255 (0 inside an obstacle): one byte a cell keeps the
+    /// rasters of many subfields in cache for the ray tracer.
+    pub dist: Vec<u8>,
 }
 
 impl Raster {
@@ -36,9 +38,9 @@ impl Raster {
             }
         }
         let occupied: Vec<bool> = height.iter().map(|&h| h > threshold).collect();
-        let dist = squared_edt(&occupied, n, n)
+        let dist: Vec<u8> = squared_edt(&occupied, n, n)
             .into_iter()
-            .map(|d2| d2.sqrt() * cell)
+            .map(|d2| d2.sqrt().min(255.0) as u8)
             .collect();
         Raster {
             n,
@@ -65,23 +67,18 @@ impl Raster {
         }
     }
 
-    /// Bilinear height at `(x, y)`; 0 (the floor) off the raster.
+    /// Distance from the centre of cell `c` to the nearest obstacle cell centre, m, at most
+    /// 255 cells (a lower bound, from the rounded-down field).
+    #[inline]
+    pub fn clearance(&self, c: usize) -> f32 {
+        self.dist[c] as f32 * self.cell
+    }
+
+    /// Height of the cell holding `(x, y)` (nearest-sample, as legged_gym's height
+    /// measurements read its height field); 0, the floor, off the raster.
     #[inline]
     pub fn height_at(&self, x: f32, y: f32) -> f32 {
-        let (u, v) = (x / self.cell - 0.5, y / self.cell - 0.5);
-        let (i0, j0) = (u.floor(), v.floor());
-        let (fu, fv) = (u - i0, v - j0);
-        let at = |i: f32, j: f32| {
-            let n = self.n as f32;
-            if i >= 0.0 && j >= 0.0 && i < n && j < n {
-                self.height[j as usize * self.n + i as usize]
-            } else {
-                0.0
-            }
-        };
-        let top = at(i0, j0) * (1.0 - fu) + at(i0 + 1.0, j0) * fu;
-        let bottom = at(i0, j0 + 1.0) * (1.0 - fu) + at(i0 + 1.0, j0 + 1.0) * fu;
-        top * (1.0 - fv) + bottom * fv
+        self.cell_of(x, y).map_or(0.0, |c| self.height[c])
     }
 }
 
@@ -102,7 +99,7 @@ mod tests {
         let r = Raster::build(&[b], 10.0, 0.05, 0.05);
         assert_eq!(r.height_at(5.0, 5.0), 0.4);
         assert_eq!(r.height_at(6.0, 5.0), 0.0);
-        let at = |x: f32, y: f32| r.dist[r.cell_of(x, y).unwrap()];
+        let at = |x: f32, y: f32| r.clearance(r.cell_of(x, y).unwrap());
         assert_eq!(at(5.2, 5.1), 0.0);
         assert!((at(6.5, 5.0) - 1.0).abs() <= 0.05, "{}", at(6.5, 5.0));
     }

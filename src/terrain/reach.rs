@@ -9,7 +9,7 @@ use std::collections::VecDeque;
 /// at `(cx, cy)`, as a list of cell indices.
 pub fn reachable_cells(raster: &Raster, clearance: f32, cx: f32, cy: f32) -> Vec<u32> {
     let n = raster.n;
-    let free = |c: usize| raster.dist[c] > clearance;
+    let free = |c: usize| raster.clearance(c) > clearance;
     let mut seen = vec![false; n * n];
     let mut out = Vec::new();
     let Some(start) = raster.cell_of(cx, cy).filter(|&c| free(c)) else {

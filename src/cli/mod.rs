@@ -1,0 +1,74 @@
+//! Parses the command line and hands each subcommand to its one function. A user's mistake
+//! (a typed `xnav::Error`) prints one line and exits with status 2; clap's own usage errors
+//! exit with 2 as well.
+
+mod bench;
+mod preview;
+
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use xnav::config::WheelConfig;
+
+/// xnav: one navigation policy for many robot bodies (X-Nav, RA-L 2025), on a CPU.
+#[derive(Parser)]
+#[command(version, about, long_about = None)]
+struct Cli {
+    /// Worker threads for the parallel environments (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Draw the world from above: subfields of several levels, bodies, rays and height scan.
+    Preview(preview::Args),
+    /// Measure throughput (env-steps per second of the simulator).
+    #[command(subcommand)]
+    Bench(bench::Bench),
+}
+
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+            eprintln!("error: --threads {n}: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    let result = match cli.command {
+        Command::Preview(args) => preview::run(args),
+        Command::Bench(b) => bench::run(b),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => match e.downcast_ref::<xnav::Error>() {
+            Some(user) => {
+                eprintln!("error: {user}");
+                ExitCode::from(2)
+            }
+            None => {
+                eprintln!("error: {e:#}");
+                ExitCode::FAILURE
+            }
+        },
+    }
+}
+
+/// The wheeled configuration at `path`, or the shipped `configs/wheel.toml` without one.
+fn wheel_config(path: Option<&Path>) -> anyhow::Result<WheelConfig> {
+    Ok(match path {
+        Some(p) => xnav::config::load(p)?,
+        None => WheelConfig::shipped(),
+    })
+}
+
+/// `--config` as every subcommand takes it.
+#[derive(clap::Args)]
+struct ConfigArg {
+    /// Configuration file (default: the shipped configs/wheel.toml).
+    #[arg(long, value_name = "TOML")]
+    config: Option<PathBuf>,
+}
