@@ -20,8 +20,9 @@ fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + (b - a) * t
 }
 
-/// The obstacles of one subfield at `level`. None of them reaches into the start zone (the
-/// disk of `start_radius + clearance` around the centre).
+/// The obstacles of one subfield at `level`, each wholly inside the subfield (so the rasters
+/// hold all of it) and none reaching into the start zone (the disk of
+/// `start_radius + clearance` around the centre).
 pub fn obstacles(cfg: &TerrainConfig, level: usize, rng: &mut impl Rng) -> Vec<Obstacle> {
     let o = &cfg.obstacles;
     let t = difficulty(level, cfg.rows);
@@ -52,19 +53,24 @@ pub fn obstacles(cfg: &TerrainConfig, level: usize, rng: &mut impl Rng) -> Vec<O
         };
         let height = uniform(rng, o.height);
         let yaw = rng.random_range(0.0..PI);
-        // A few tries to place it clear of the start zone; a crowded level keeps fewer.
+        let mut o = Obstacle {
+            shape,
+            x: 0.0,
+            y: 0.0,
+            yaw,
+            height,
+        };
+        let r = o.bounding_radius();
+        if 2.0 * r >= cfg.subfield_size {
+            continue;
+        }
+        // A few tries to place it inside the subfield and clear of the start zone; a crowded
+        // level keeps fewer.
         for _ in 0..20 {
-            let x = rng.random_range(0.0..cfg.subfield_size);
-            let y = rng.random_range(0.0..cfg.subfield_size);
-            let candidate = Obstacle {
-                shape,
-                x,
-                y,
-                yaw,
-                height,
-            };
-            if (x - centre).hypot(y - centre) > keep_free + candidate.bounding_radius() {
-                out.push(candidate);
+            o.x = rng.random_range(r..cfg.subfield_size - r);
+            o.y = rng.random_range(r..cfg.subfield_size - r);
+            if (o.x - centre).hypot(o.y - centre) > keep_free + r {
+                out.push(o);
                 break;
             }
         }
