@@ -1,7 +1,9 @@
 //! Depth image to unified rays (paper §IV-B1): every depth pixel is projected onto the
 //! horizontal plane; pixels on the floor are dropped; each of the 128 bearings keeps the nearest
-//! horizontal distance of the obstacle pixels that fall in its bin; bins no pixel falls in are
-//! interpolated from their neighbours; everything is clamped to 0.2–8 m. The projection is
+//! horizontal distance of the obstacle pixels that fall in its bin; bins without an observation
+//! are interpolated linearly between the nearest observed bins (or take the one observed bin
+//! on their side at the edges of the camera's view); bearings the camera cannot see read the
+//! far clamp; everything is clamped to 0.2–8 m. The projection is
 //! precomputed per pixel, so any camera (field of view, resolution, mount, pitch) converts.
 
 use super::camera::DepthCamera;
@@ -55,20 +57,32 @@ impl DepthToRays {
     }
 
     /// Converts one depth image (z-depth, 0 = no return) into the 128 unified rays.
+    ///
+    /// A bin is observed when an obstacle pixel falls in it, or when its pixels show free floor
+    /// out to the far clamp (a floor hit that far, or no return from a pixel looking at or below
+    /// the horizon). A bin whose pixels only saw the floor nearby, or only the sky, says nothing
+    /// about the bearing beyond and is interpolated like a bin no pixel falls in.
     pub fn convert(&self, depth: &[f32], out: &mut [f32]) {
         let mut nearest = [RAY_MAX; RAYS];
-        let mut seen = [false; RAYS];
+        let mut free_to = [0.0f32; RAYS];
         for (k, &z) in depth.iter().enumerate() {
             let b = self.bin[k];
             if b == OUTSIDE {
                 continue;
             }
             let b = b as usize;
-            seen[b] = true;
-            if z > 0.0 && self.camera_z + z * self.vertical[k] >= self.ground_threshold {
-                nearest[b] = nearest[b].min(z * self.horizontal[k]);
+            if z > 0.0 {
+                let r = z * self.horizontal[k];
+                if self.camera_z + z * self.vertical[k] >= self.ground_threshold {
+                    nearest[b] = nearest[b].min(r);
+                } else {
+                    free_to[b] = free_to[b].max(r);
+                }
+            } else if self.vertical[k] <= 0.0 {
+                free_to[b] = f32::INFINITY;
             }
         }
+        let seen: [bool; RAYS] = std::array::from_fn(|b| nearest[b] < RAY_MAX || free_to[b] >= RAY_MAX);
         let (lo, hi) = self.covered;
         for i in 0..RAYS {
             out[i] = if seen[i] {
@@ -76,13 +90,15 @@ impl DepthToRays {
             } else if i < lo || i > hi {
                 RAY_MAX
             } else {
-                let left = (lo..i).rev().find(|&j| seen[j]).unwrap_or(lo);
-                let right = (i + 1..=hi).find(|&j| seen[j]).unwrap_or(hi);
-                if right == left {
-                    nearest[left]
-                } else {
-                    let t = (i - left) as f32 / (right - left) as f32;
-                    nearest[left] + t * (nearest[right] - nearest[left])
+                let left = (lo..i).rev().find(|&j| seen[j]);
+                let right = (i + 1..=hi).find(|&j| seen[j]);
+                match (left, right) {
+                    (Some(l), Some(r)) => {
+                        let t = (i - l) as f32 / (r - l) as f32;
+                        nearest[l] + t * (nearest[r] - nearest[l])
+                    }
+                    (Some(j), None) | (None, Some(j)) => nearest[j],
+                    (None, None) => RAY_MAX,
                 }
             }
             .clamp(RAY_MIN, RAY_MAX);

@@ -1,0 +1,125 @@
+//! The sensors on hand-made scenes with known answers.
+
+use xnav::config::{SubstepMode, WheelConfig};
+use xnav::embodiment::{WheeledBody, WheeledShape};
+use xnav::obs::{ray_bearing, RAYS, RAY_MAX};
+use xnav::physics::WheeledSim;
+use xnav::sensors::{fast_rays, CameraMount, DepthCamera, DepthToRays, HeightScan};
+use xnav::terrain::{Obstacle, ObstacleShape, Raster};
+
+const CELL: f32 = 0.05;
+
+/// A box wall whose near face is `distance` ahead of (4, 5) along +x.
+fn wall(distance: f32) -> Obstacle {
+    Obstacle {
+        shape: ObstacleShape::Box { hx: 0.2, hy: 4.0 },
+        x: 4.0 + distance + 0.2,
+        y: 5.0,
+        yaw: 0.0,
+        height: 0.6,
+    }
+}
+
+/// Rays of a camera at (4, 5) facing +x, rendered in rapier and converted by §IV-B1.
+fn camera_rays(obstacles: &[Obstacle], camera: &DepthCamera) -> [f32; RAYS] {
+    let body = WheeledBody::new(WheeledShape::Box, 5.0, 0.3, 0.3, 0.2, 1.0, 2.0, 1.0, 2.0);
+    let mut sim = WheeledSim::new(&body, SubstepMode::Solver, 0.02, 4);
+    sim.set_obstacles(obstacles);
+    // The base sits behind the camera so that the camera is at (4, 5).
+    sim.place(4.0 - camera.mount.x, 5.0, 0.0);
+    let mut depth = vec![0.0; camera.width * camera.height];
+    camera.render(sim.world(), sim.base_handle(), sim.pose(), &mut depth);
+    let mut rays = [0.0; RAYS];
+    DepthToRays::new(camera, 0.05).convert(&depth, &mut rays);
+    rays
+}
+
+fn mount() -> CameraMount {
+    CameraMount {
+        x: 0.12,
+        y: 0.0,
+        z: 0.25,
+        pitch: 10f32.to_radians(),
+    }
+}
+
+#[test]
+fn rays_toward_a_known_box_read_its_distance_within_one_cell() {
+    for distance in [0.7, 1.93, 3.0, 5.55] {
+        let o = [wall(distance)];
+        let raster = Raster::build(&o, 10.0, CELL, 0.05);
+        let mut fast = [0.0; RAYS];
+        fast_rays(&raster, (4.0, 5.0, 0.0), &mut fast);
+        let camera = DepthCamera::new(128, 72, 90f32.to_radians(), [0.0, 10.0], mount());
+        let cam = camera_rays(&o, &camera);
+        for i in 0..RAYS {
+            // The wall spans y in [1, 9]: rays that pass its end are not checked.
+            if (distance * ray_bearing(i).tan()).abs() > 4.0 - CELL {
+                continue;
+            }
+            let expected = (distance / ray_bearing(i).cos()).min(RAY_MAX);
+            assert!((fast[i] - expected).abs() <= CELL, "fast ray {i} at {distance} m: {}", fast[i]);
+            assert!((cam[i] - expected).abs() <= CELL, "camera ray {i} at {distance} m: {}", cam[i]);
+        }
+    }
+}
+
+#[test]
+fn a_narrow_camera_fills_only_its_own_bearings() {
+    // 60° field of view and 64 × 48 pixels: fewer columns than rays, so bins are interpolated;
+    // bearings the camera cannot see read the far clamp. Tilted down by 10°, its pixels reach
+    // bearings of ±32.4° at the bottom corners and ±28.6° at the top ones.
+    let camera = DepthCamera::new(64, 48, 60f32.to_radians(), [0.0, 10.0], mount());
+    let cam = camera_rays(&[wall(2.0)], &camera);
+    for (i, d) in cam.iter().enumerate() {
+        let b = ray_bearing(i);
+        if b.abs() > 33f32.to_radians() {
+            assert_eq!(*d, RAY_MAX, "ray {i} outside the camera");
+        } else if b.abs() < 28f32.to_radians() {
+            let expected = 2.0 / b.cos();
+            assert!((d - expected).abs() <= CELL, "ray {i}: {d} vs {expected}");
+        }
+    }
+}
+
+#[test]
+fn the_floor_is_not_an_obstacle() {
+    let camera = DepthCamera::new(128, 72, 90f32.to_radians(), [0.0, 10.0], CameraMount {
+        pitch: 40f32.to_radians(),
+        ..mount()
+    });
+    assert!(camera_rays(&[], &camera).iter().all(|&d| d == RAY_MAX));
+}
+
+#[test]
+fn the_height_scan_sees_an_obstacle() {
+    let cfg = WheelConfig::shipped();
+    let scan = HeightScan::new(&cfg.sensors.height_scan);
+    // A 0.4 m box whose footprint covers x in [4.3, 4.7], y in [4.8, 5.2].
+    let block = Obstacle {
+        shape: ObstacleShape::Box { hx: 0.2, hy: 0.2 },
+        x: 4.5,
+        y: 5.0,
+        yaw: 0.0,
+        height: 0.4,
+    };
+    let raster = Raster::build(&[block], 10.0, CELL, 0.05);
+    let mut heights = vec![0.0; scan.len()];
+    scan.measure(&raster, (4.0, 5.0, 0.0), &mut heights);
+    let mut seen = 0;
+    for (h, &(px, py)) in heights.iter().zip(scan.points()) {
+        let (x, y) = (4.0 + px, 5.0 + py);
+        let inside = (x - 4.5).abs() < 0.2 - CELL && (y - 5.0).abs() < 0.2 - CELL;
+        let outside = (x - 4.5).abs() > 0.2 + CELL || (y - 5.0).abs() > 0.2 + CELL;
+        if inside {
+            assert_eq!(*h, 0.4, "point ({px}, {py}) is on the box");
+            seen += 1;
+        } else if outside {
+            assert_eq!(*h, 0.0, "point ({px}, {py}) is on the floor");
+        }
+    }
+    assert!(seen >= 4, "{seen} points on the box");
+    // Turned around, the box is behind the robot: the same points mirror.
+    scan.measure(&raster, (5.0, 5.0, std::f32::consts::PI), &mut heights);
+    assert!(heights.iter().any(|&h| h == 0.4));
+}
