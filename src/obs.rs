@@ -23,6 +23,17 @@ pub fn ray_bearing(i: usize) -> f32 {
     -0.5 * RAY_FOV + RAY_FOV * (i as f32 + 0.5) / RAYS as f32
 }
 
+/// Unit directions `(cos, sin)` of the unified rays' bearings, computed once.
+pub fn ray_directions() -> &'static [(f32, f32); RAYS] {
+    static DIRS: std::sync::LazyLock<[(f32, f32); RAYS]> = std::sync::LazyLock::new(|| {
+        std::array::from_fn(|i| {
+            let (s, c) = ray_bearing(i).sin_cos();
+            (c, s)
+        })
+    });
+    &DIRS
+}
+
 /// The unified ray whose bin holds `bearing`, if it lies in the field of view.
 pub fn ray_bin(bearing: f32) -> Option<usize> {
     let u = (bearing + 0.5 * RAY_FOV) / RAY_FOV * RAYS as f32;

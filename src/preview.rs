@@ -72,17 +72,28 @@ pub fn draw(cfg: &WheelConfig, out: &Path) -> Result<()> {
         let grey = (200.0 - 170.0 * shade) as u8;
         let to_px = |x: f32, y: f32| ((cx + x * scale) as i32, (cy - y * scale) as i32);
         root.draw(&Rectangle::new(
-            [to_px(-0.5 * GALLERY_CELL_M, 0.5 * GALLERY_CELL_M), to_px(0.5 * GALLERY_CELL_M, -0.5 * GALLERY_CELL_M)],
+            [
+                to_px(-0.5 * GALLERY_CELL_M, 0.5 * GALLERY_CELL_M),
+                to_px(0.5 * GALLERY_CELL_M, -0.5 * GALLERY_CELL_M),
+            ],
             RGBColor(230, 230, 230).stroke_width(1),
         ))
         .map_err(|e| fail(&e))?;
-        draw_body(&root, b, (0.0, 0.0, 0.0), &to_px, RGBColor(grey, grey, grey)).map_err(|e| fail(&e))?;
+        draw_body(
+            &root,
+            b,
+            (0.0, 0.0, 0.0),
+            &to_px,
+            RGBColor(grey, grey, grey),
+        )
+        .map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-type DrawResult<'a> = std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
+type DrawResult<'a> =
+    std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
 
 fn draw_subfield<'a>(
     root: &Area<'a>,
@@ -97,7 +108,9 @@ fn draw_subfield<'a>(
     let size = field.size();
     let s = field_px as f32 / size;
     // A sub-area per subfield clips what reaches past its edges.
-    let root = &root.clone().shrink((ox, oy), (field_px as u32, field_px as u32));
+    let root = &root
+        .clone()
+        .shrink((ox, oy), (field_px as u32, field_px as u32));
     let to_px = move |x: f32, y: f32| ((x * s) as i32, ((size - y) * s) as i32);
 
     let r = &field.raster;
@@ -109,7 +122,10 @@ fn draw_subfield<'a>(
             root.draw_pixel((px, py), &RGBColor(g, g, g))?;
         }
     }
-    root.draw(&Rectangle::new([(0, 0), (field_px - 1, field_px - 1)], BLACK.stroke_width(1)))?;
+    root.draw(&Rectangle::new(
+        [(0, 0), (field_px - 1, field_px - 1)],
+        BLACK.stroke_width(1),
+    ))?;
     for o in &field.obstacles {
         draw_obstacle(root, o, &to_px)?;
     }
@@ -121,13 +137,19 @@ fn draw_subfield<'a>(
             to_px(c + rad * a.cos(), c + rad * a.sin())
         })
         .collect();
-    root.draw(&PathElement::new(ring, RGBColor(120, 120, 120).stroke_width(1)))?;
+    root.draw(&PathElement::new(
+        ring,
+        RGBColor(120, 120, 120).stroke_width(1),
+    ))?;
 
     let pose = env.pose(i);
     let goal = env.episode(i).goal;
     let (gx, gy) = to_px(goal.0, goal.1);
     root.draw(&Cross::new((gx, gy), 7, GREEN.stroke_width(3)))?;
-    root.draw(&PathElement::new(vec![to_px(pose.0, pose.1), (gx, gy)], GREEN.mix(0.4).stroke_width(1)))?;
+    root.draw(&PathElement::new(
+        vec![to_px(pose.0, pose.1), (gx, gy)],
+        GREEN.mix(0.4).stroke_width(1),
+    ))?;
 
     if show_sensors {
         let layout = env.layout();
@@ -136,10 +158,16 @@ fn draw_subfield<'a>(
         for (k, d) in row[layout.rays.clone()].iter().enumerate() {
             let a = pose.2 + ray_bearing(k);
             let end = to_px(rx + d * a.cos(), ry + d * a.sin());
-            root.draw(&PathElement::new(vec![to_px(rx, ry), end], RGBColor(150, 60, 200).mix(0.6)))?;
+            root.draw(&PathElement::new(
+                vec![to_px(rx, ry), end],
+                RGBColor(150, 60, 200).mix(0.6),
+            ))?;
         }
         let (sn, cs) = pose.2.sin_cos();
-        for (h, &(px, py)) in row[layout.height_scan.clone()].iter().zip(env.height_scan().points()) {
+        for (h, &(px, py)) in row[layout.height_scan.clone()]
+            .iter()
+            .zip(env.height_scan().points())
+        {
             let (x, y) = (pose.0 + cs * px - sn * py, pose.1 + sn * px + cs * py);
             let colour = if *h > threshold { RED } else { BLUE };
             root.draw(&Circle::new(to_px(x, y), 1, colour.filled()))?;
@@ -148,7 +176,11 @@ fn draw_subfield<'a>(
     draw_body(root, env.body(i), pose, &to_px, RED)
 }
 
-fn draw_obstacle<'a>(root: &Area<'a>, o: &Obstacle, to_px: &impl Fn(f32, f32) -> (i32, i32)) -> DrawResult<'a> {
+fn draw_obstacle<'a>(
+    root: &Area<'a>,
+    o: &Obstacle,
+    to_px: &impl Fn(f32, f32) -> (i32, i32),
+) -> DrawResult<'a> {
     let (s, c) = o.yaw.sin_cos();
     let corners = |hx: f32, hy: f32| -> Vec<(i32, i32)> {
         [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)]
@@ -157,13 +189,21 @@ fn draw_obstacle<'a>(root: &Area<'a>, o: &Obstacle, to_px: &impl Fn(f32, f32) ->
             .collect()
     };
     match o.shape {
-        ObstacleShape::Box { hx, hy } => root.draw(&PathElement::new(corners(hx, hy), BLUE.stroke_width(2))),
+        ObstacleShape::Box { hx, hy } => {
+            root.draw(&PathElement::new(corners(hx, hy), BLUE.stroke_width(2)))
+        }
         ObstacleShape::Pyramid { hx, hy } => {
             let ring = corners(hx, hy);
-            root.draw(&PathElement::new(ring.clone(), RGBColor(240, 140, 0).stroke_width(2)))?;
+            root.draw(&PathElement::new(
+                ring.clone(),
+                RGBColor(240, 140, 0).stroke_width(2),
+            ))?;
             let apex = to_px(o.x, o.y);
             for p in &ring[..4] {
-                root.draw(&PathElement::new(vec![*p, apex], RGBColor(240, 140, 0).stroke_width(1)))?;
+                root.draw(&PathElement::new(
+                    vec![*p, apex],
+                    RGBColor(240, 140, 0).stroke_width(1),
+                ))?;
             }
             Ok(())
         }
@@ -174,7 +214,10 @@ fn draw_obstacle<'a>(root: &Area<'a>, o: &Obstacle, to_px: &impl Fn(f32, f32) ->
                     to_px(o.x + radius * a.cos(), o.y + radius * a.sin())
                 })
                 .collect();
-            root.draw(&PathElement::new(ring, RGBColor(0, 150, 60).stroke_width(2)))
+            root.draw(&PathElement::new(
+                ring,
+                RGBColor(0, 150, 60).stroke_width(2),
+            ))
         }
     }
 }
@@ -201,5 +244,8 @@ fn draw_body<'a>(
             .collect(),
     };
     root.draw(&Polygon::new(outline, colour.mix(0.8).filled()))?;
-    root.draw(&PathElement::new(vec![at(0.0, 0.0), at(0.5 * b.length + 0.1, 0.0)], BLACK.stroke_width(2)))
+    root.draw(&PathElement::new(
+        vec![at(0.0, 0.0), at(0.5 * b.length + 0.1, 0.0)],
+        BLACK.stroke_width(2),
+    ))
 }

@@ -14,7 +14,17 @@ fn sim(body: &WheeledBody, mode: SubstepMode) -> WheeledSim {
 }
 
 fn body(mass: f32, lin_acc: f32) -> WheeledBody {
-    WheeledBody::new(WheeledShape::Box, mass, 0.42, 0.31, 0.18, 2.0, 4.0, lin_acc, 20.0)
+    WheeledBody::new(
+        WheeledShape::Box,
+        mass,
+        0.42,
+        0.31,
+        0.18,
+        2.0,
+        4.0,
+        lin_acc,
+        20.0,
+    )
 }
 
 /// Stated: a body rated for acceleration `a` reaches 95 % of a 1 m/s command within
@@ -56,7 +66,10 @@ fn a_heavier_body_accelerates_more_slowly_under_the_same_motor_limit() {
         s.velocity().0
     };
     let (light, heavy) = (speed_after(5.0), speed_after(20.0));
-    assert!(heavy < 0.5 * light, "5 kg: {light} m/s, 20 kg: {heavy} m/s after 0.2 s");
+    assert!(
+        heavy < 0.5 * light,
+        "5 kg: {light} m/s, 20 kg: {heavy} m/s after 0.2 s"
+    );
     // F = m a: 10 N on 20 kg for 0.2 s gives 0.1 m/s.
     assert!((heavy - 0.1).abs() < 0.02, "20 kg under 10 N: {heavy} m/s");
 }
@@ -106,7 +119,10 @@ fn a_body_driven_into_a_box_stops_at_it_and_stays_upright() {
         let (x, _, _) = s.pose();
         assert!(x < 6.5, "{mode:?}: the centre stays before the face");
         let q = *s.world().bodies[s.base_handle()].rotation();
-        assert!(q.x.abs() < 1e-4 && q.y.abs() < 1e-4, "{mode:?}: tilted {q:?}");
+        assert!(
+            q.x.abs() < 1e-4 && q.y.abs() < 1e-4,
+            "{mode:?}: tilted {q:?}"
+        );
     }
 }
 

@@ -17,7 +17,8 @@ const JUMP: f32 = 0.3;
 /// - all such rays: median error at most one raster cell (0.05 m), 90 % within 0.1 m;
 /// - rays on a surface (not near a jump): 99 % within 0.15 m, mean within 0.03 m, and at least
 ///   70 % of all rays are such (jumps also mark steep oblique faces, not only near_jumps).
-/// The rest are near_jumps, and the few near obstacles below the camera's vertical view at the
+///
+/// The rest are silhouettes, and the few near obstacles below the camera's vertical view at the
 /// edges of its field, which the raster rays see and the camera does not.
 #[test]
 fn fast_rays_match_camera_rays_over_random_scenes() {
@@ -25,7 +26,10 @@ fn fast_rays_match_camera_rays_over_random_scenes() {
     cfg.env.num_envs = 96;
     cfg.terrain.cols = 16;
     cfg.terrain.initial_level_max = cfg.terrain.rows - 1;
-    let terrain = Arc::new(TerrainGrid::generate(&cfg.terrain, cfg.sensors.ground_threshold));
+    let terrain = Arc::new(TerrainGrid::generate(
+        &cfg.terrain,
+        cfg.sensors.ground_threshold,
+    ));
     let mut fast = VecEnv::with_terrain(&cfg, terrain.clone(), RaySource::Fast);
     let mut camera = VecEnv::with_terrain(&cfg, terrain, RaySource::Camera);
     let layout = fast.layout().clone();
@@ -34,9 +38,14 @@ fn fast_rays_match_camera_rays_over_random_scenes() {
     for step in 0..40 {
         xnav::bench::goal_seeking_actions(&layout, fast.obs(), &mut actions);
         if step % 4 == 0 {
-            for (a, b) in fast.obs().chunks(layout.len).zip(camera.obs().chunks(layout.len)) {
+            for (a, b) in fast
+                .obs()
+                .chunks(layout.len)
+                .zip(camera.obs().chunks(layout.len))
+            {
                 let (f, c) = (&a[layout.rays.clone()], &b[layout.rays.clone()]);
-                let jumps = |j: usize| (f[j] - f[j + 1]).abs() > JUMP || (c[j] - c[j + 1]).abs() > JUMP;
+                let jumps =
+                    |j: usize| (f[j] - f[j + 1]).abs() > JUMP || (c[j] - c[j + 1]).abs() > JUMP;
                 for k in 0..RAYS {
                     if f[k].min(c[k]) >= RAY_MAX {
                         continue;

@@ -58,8 +58,16 @@ fn rays_toward_a_known_box_read_its_distance_within_one_cell() {
                 continue;
             }
             let expected = (distance / ray_bearing(i).cos()).min(RAY_MAX);
-            assert!((fast[i] - expected).abs() <= CELL, "fast ray {i} at {distance} m: {}", fast[i]);
-            assert!((cam[i] - expected).abs() <= CELL, "camera ray {i} at {distance} m: {}", cam[i]);
+            assert!(
+                (fast[i] - expected).abs() <= CELL,
+                "fast ray {i} at {distance} m: {}",
+                fast[i]
+            );
+            assert!(
+                (cam[i] - expected).abs() <= CELL,
+                "camera ray {i} at {distance} m: {}",
+                cam[i]
+            );
         }
     }
 }
@@ -84,10 +92,16 @@ fn a_narrow_camera_fills_only_its_own_bearings() {
 
 #[test]
 fn the_floor_is_not_an_obstacle() {
-    let camera = DepthCamera::new(128, 72, 90f32.to_radians(), [0.0, 10.0], CameraMount {
-        pitch: 40f32.to_radians(),
-        ..mount()
-    });
+    let camera = DepthCamera::new(
+        128,
+        72,
+        90f32.to_radians(),
+        [0.0, 10.0],
+        CameraMount {
+            pitch: 40f32.to_radians(),
+            ..mount()
+        },
+    );
     assert!(camera_rays(&[], &camera).iter().all(|&d| d == RAY_MAX));
 }
 
@@ -121,5 +135,5 @@ fn the_height_scan_sees_an_obstacle() {
     assert!(seen >= 4, "{seen} points on the box");
     // Turned around, the box is behind the robot: the same points mirror.
     scan.measure(&raster, (5.0, 5.0, std::f32::consts::PI), &mut heights);
-    assert!(heights.iter().any(|&h| h == 0.4));
+    assert!(heights.contains(&0.4));
 }

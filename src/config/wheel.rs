@@ -183,8 +183,18 @@ impl Validate for WheelConfig {
         c.range("terrain.obstacles.size_hard", o.size_hard, 0.05, 5.0);
         c.range("terrain.obstacles.height", o.height, 0.05, 5.0);
         c.within("terrain.obstacles.box_weight", o.box_weight, 0.0, f32::MAX);
-        c.within("terrain.obstacles.pyramid_weight", o.pyramid_weight, 0.0, f32::MAX);
-        c.within("terrain.obstacles.cylinder_weight", o.cylinder_weight, 0.0, f32::MAX);
+        c.within(
+            "terrain.obstacles.pyramid_weight",
+            o.pyramid_weight,
+            0.0,
+            f32::MAX,
+        );
+        c.within(
+            "terrain.obstacles.cylinder_weight",
+            o.cylinder_weight,
+            0.0,
+            f32::MAX,
+        );
         c.holds(
             "terrain.obstacles",
             o.count[1] == 0 || o.box_weight + o.pyramid_weight + o.cylinder_weight > 0.0,
@@ -228,7 +238,12 @@ impl Validate for WheelConfig {
         let d = &self.domain_rand;
         c.range("domain_rand.friction", d.friction, 0.05, 3.0);
         c.range("domain_rand.added_mass", d.added_mass, -0.5, 2.0);
-        c.range("domain_rand.action_delay_steps", d.action_delay_steps, 0, 10);
+        c.range(
+            "domain_rand.action_delay_steps",
+            d.action_delay_steps,
+            0,
+            10,
+        );
 
         let g = &self.task;
         c.range("task.goal_distance", g.goal_distance, 0.5, 50.0);

@@ -54,7 +54,11 @@ impl WheeledBody {
         max_lin_acc: f32,
         max_ang_acc: f32,
     ) -> Self {
-        let width = if shape == WheeledShape::Cylinder { length } else { width };
+        let width = if shape == WheeledShape::Cylinder {
+            length
+        } else {
+            width
+        };
         let mut body = WheeledBody {
             shape,
             mass,

@@ -48,7 +48,10 @@ pub struct VecEnv {
 impl VecEnv {
     /// Builds `cfg.env.num_envs` envs on a freshly generated terrain.
     pub fn new(cfg: &WheelConfig, rays: RaySource) -> Self {
-        let terrain = Arc::new(TerrainGrid::generate(&cfg.terrain, cfg.sensors.ground_threshold));
+        let terrain = Arc::new(TerrainGrid::generate(
+            &cfg.terrain,
+            cfg.sensors.ground_threshold,
+        ));
         Self::with_terrain(cfg, terrain, rays)
     }
 

@@ -5,7 +5,9 @@ use crate::config::WheelConfig;
 use crate::embodiment::{uniform, WheeledBody};
 use crate::obs::SensorLayout;
 use crate::physics::WheeledSim;
-use crate::sensors::{fast_rays, wheeled_proprio, CameraMount, DepthCamera, DepthToRays, HeightScan};
+use crate::sensors::{
+    fast_rays, wheeled_proprio, CameraMount, DepthCamera, DepthToRays, HeightScan,
+};
 use crate::task::{Episode, Outcome};
 use crate::terrain::TerrainGrid;
 use rand::{Rng, SeedableRng};
@@ -97,7 +99,9 @@ impl Slot {
         self.delay = self.rng.random_range(lo..=hi).min(MAX_DELAY);
         self.commands = [(0.0, 0.0); MAX_DELAY + 1];
         let start = field.sample_start(body.radius(), &mut self.rng);
-        let yaw = self.rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
+        let yaw = self
+            .rng
+            .random_range(-std::f32::consts::PI..std::f32::consts::PI);
         self.sim.place(start.0, start.1, yaw);
         self.episode = Episode::sample(&cfg.task, field, start, body.max_lin_vel, &mut self.rng);
     }
@@ -118,8 +122,8 @@ impl Slot {
         };
         if outcome != Outcome::Running {
             info.final_distance = self.episode.distance_to_goal((x, y));
-            info.success = outcome == Outcome::TimeOut
-                && info.final_distance <= ctx.cfg.task.goal_tolerance;
+            info.success =
+                outcome == Outcome::TimeOut && info.final_distance <= ctx.cfg.task.goal_tolerance;
             self.reset(ctx);
         }
         info
@@ -154,11 +158,16 @@ impl Slot {
         match &mut self.camera {
             None => fast_rays(raster, self.ray_pose(pose), &mut row[l.rays.clone()]),
             Some(cam) => {
-                cam.camera
-                    .render(self.sim.world(), self.sim.base_handle(), pose, &mut cam.depth);
+                cam.camera.render(
+                    self.sim.world(),
+                    self.sim.base_handle(),
+                    pose,
+                    &mut cam.depth,
+                );
                 cam.unify.convert(&cam.depth, &mut row[l.rays.clone()]);
             }
         }
-        ctx.scan.measure(raster, pose, &mut row[l.height_scan.clone()]);
+        ctx.scan
+            .measure(raster, pose, &mut row[l.height_scan.clone()]);
     }
 }

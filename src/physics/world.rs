@@ -100,8 +100,10 @@ impl WheeledSim {
             WheeledShape::Box => {
                 ColliderBuilder::cuboid(0.5 * body.length, 0.5 * body.width, 0.5 * body.height)
             }
-            WheeledShape::Cylinder => ColliderBuilder::cylinder(0.5 * body.height, 0.5 * body.length)
-                .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0)),
+            WheeledShape::Cylinder => {
+                ColliderBuilder::cylinder(0.5 * body.height, 0.5 * body.length)
+                    .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0))
+            }
         };
         let collider = shape
             .mass(body.mass)

@@ -108,7 +108,8 @@ impl DepthCamera {
         let rot = Rotation::from_rotation_z(yaw);
         let m = &self.mount;
         let origin = Vector::new(x, y, 0.0) + rot * Vector::new(m.x, m.y, m.z);
-        let qp = world.query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(exclude));
+        let qp =
+            world.query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(exclude));
         for ((out, dir), cos) in depth.iter_mut().zip(&self.dirs).zip(&self.cos_axis) {
             let ray = Ray::new(origin, rot * *dir);
             let max_toi = self.max_range / cos;

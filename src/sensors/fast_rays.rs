@@ -8,7 +8,7 @@
 //! by cell. The result is exact for the rasterised obstacles, so it differs from the true
 //! shapes (and from the camera) by the rasterisation: at most about one cell.
 
-use crate::obs::{ray_bearing, RAYS, RAY_MAX, RAY_MIN};
+use crate::obs::{ray_directions, RAYS, RAY_MAX, RAY_MIN};
 use crate::terrain::Raster;
 use std::f32::consts::SQRT_2;
 
@@ -18,21 +18,34 @@ const LANES: usize = 8;
 
 /// Writes the 128 unified rays seen from `(x, y)` with heading `yaw` into `out`.
 pub fn fast_rays(raster: &Raster, (x, y, yaw): (f32, f32, f32), out: &mut [f32]) {
-    for (g, chunk) in out[..RAYS].chunks_mut(LANES).enumerate() {
+    let tracer = Tracer::new(raster, x, y);
+    // Every ray leaves from the same cell: its clearance is a safe first jump for all of them.
+    let Some(first) = tracer.safe_jump(x, y) else {
+        out[..RAYS].fill(RAY_MIN);
+        return;
+    };
+    let (s, c) = yaw.sin_cos();
+    let dirs = ray_directions();
+    for (chunk, dirs) in out[..RAYS]
+        .chunks_exact_mut(LANES)
+        .zip(dirs.chunks_exact(LANES))
+    {
         let mut rays = [Ray::default(); LANES];
-        for (k, r) in rays.iter_mut().enumerate().take(chunk.len()) {
-            let (s, c) = (yaw + ray_bearing(g * LANES + k)).sin_cos();
+        for (r, &(cb, sb)) in rays.iter_mut().zip(dirs) {
+            let (dx, dy) = (c * cb - s * sb, s * cb + c * sb);
             *r = Ray {
-                dx: c,
-                dy: s,
-                t: 0.0,
+                dx,
+                dy,
+                inv_dx: 1.0 / dx,
+                inv_dy: 1.0 / dy,
+                t: first,
                 live: true,
             };
         }
-        let mut live = chunk.len();
+        let mut live = LANES;
         while live > 0 {
-            for r in rays.iter_mut().take(chunk.len()) {
-                if r.live && !r.advance(raster, x, y, RAY_MAX) {
+            for r in rays.iter_mut() {
+                if r.live && !tracer.advance(r) {
                     r.live = false;
                     live -= 1;
                 }
@@ -44,51 +57,91 @@ pub fn fast_rays(raster: &Raster, (x, y, yaw): (f32, f32, f32), out: &mut [f32])
     }
 }
 
-/// One ray in flight: unit direction and distance travelled.
+/// One ray in flight: unit direction, its reciprocals, and the distance travelled.
 #[derive(Clone, Copy, Default)]
 struct Ray {
     dx: f32,
     dy: f32,
+    inv_dx: f32,
+    inv_dy: f32,
     t: f32,
     live: bool,
 }
 
-impl Ray {
-    /// One step from `(ox + t·dx, oy + t·dy)`: a safe sphere-tracing jump, or a walk to the next
-    /// cell boundary near obstacles. Returns `false` once the ray has stopped, with `t` the
-    /// distance to the first obstacle cell or `max`.
-    #[inline(always)]
-    fn advance(&mut self, raster: &Raster, ox: f32, oy: f32, max: f32) -> bool {
-        let h = raster.cell;
-        let size = raster.size();
-        let (px, py) = (ox + self.t * self.dx, oy + self.t * self.dy);
-        if self.t >= max || !(px >= 0.0 && py >= 0.0 && px < size && py < size) {
-            self.t = max;
-            return false;
+/// The raster and the rays' common origin.
+struct Tracer<'a> {
+    raster: &'a Raster,
+    ox: f32,
+    oy: f32,
+    inv_cell: f32,
+    size: f32,
+}
+
+impl<'a> Tracer<'a> {
+    fn new(raster: &'a Raster, ox: f32, oy: f32) -> Self {
+        Tracer {
+            raster,
+            ox,
+            oy,
+            inv_cell: 1.0 / raster.cell,
+            size: raster.size(),
         }
-        let (i, j) = (
-            ((px / h) as usize).min(raster.n - 1),
-            ((py / h) as usize).min(raster.n - 1),
-        );
-        let d = raster.dist[j * raster.n + i];
+    }
+
+    /// The cell holding `(px, py)`, or `None` off the raster.
+    #[inline(always)]
+    fn cell(&self, px: f32, py: f32) -> Option<(usize, usize)> {
+        if px >= 0.0 && py >= 0.0 && px < self.size && py < self.size {
+            let n = self.raster.n - 1;
+            let i = ((px * self.inv_cell) as usize).min(n);
+            let j = ((py * self.inv_cell) as usize).min(n);
+            Some((i, j))
+        } else {
+            None
+        }
+    }
+
+    /// How far any ray from `(px, py)` may go without reaching an obstacle cell; `None` inside
+    /// one. Off the raster there are no obstacles.
+    #[inline(always)]
+    fn safe_jump(&self, px: f32, py: f32) -> Option<f32> {
+        match self.cell(px, py) {
+            None => Some(RAY_MAX),
+            Some((i, j)) => match self.raster.dist[j * self.raster.n + i] {
+                0 => None,
+                d => Some((d as f32 - SQRT_2) * self.raster.cell),
+            },
+        }
+    }
+
+    /// One step of `r`: a safe sphere-tracing jump, or a walk to the next cell boundary near
+    /// obstacles. Returns `false` once the ray has stopped, with `t` the distance to the first
+    /// obstacle cell or the far clamp.
+    #[inline(always)]
+    fn advance(&self, r: &mut Ray) -> bool {
+        let h = self.raster.cell;
+        let (px, py) = (self.ox + r.t * r.dx, self.oy + r.t * r.dy);
+        let Some((i, j)) = self.cell(px, py).filter(|_| r.t < RAY_MAX) else {
+            r.t = RAY_MAX;
+            return false;
+        };
+        let d = self.raster.dist[j * self.raster.n + i];
         if d == 0 {
             return false;
         }
-        let safe = d as f32 * h - SQRT_2 * h;
+        let safe = (d as f32 - SQRT_2) * h;
         if safe > h {
-            self.t += safe;
+            r.t += safe;
             return true;
         }
-        let exit = |p: f32, d: f32, k: usize| {
-            if d > 0.0 {
-                ((k + 1) as f32 * h - p) / d
-            } else if d < 0.0 {
-                (k as f32 * h - p) / d
+        let exit = |p: f32, inv: f32, k: usize| {
+            if inv > 0.0 {
+                ((k + 1) as f32 * h - p) * inv
             } else {
-                f32::INFINITY
+                (k as f32 * h - p) * inv
             }
         };
-        self.t += exit(px, self.dx, i).min(exit(py, self.dy, j)).max(0.0) + 1e-4;
+        r.t += exit(px, r.inv_dx, i).min(exit(py, r.inv_dy, j)).max(0.0) + 1e-4;
         true
     }
 }
@@ -96,6 +149,7 @@ impl Ray {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::obs::ray_bearing;
     use crate::terrain::{Obstacle, ObstacleShape};
 
     #[test]

@@ -29,8 +29,11 @@ impl DepthToRays {
     /// Points lower than `ground_threshold` above the floor count as floor.
     pub fn new(camera: &DepthCamera, ground_threshold: f32) -> Self {
         let n = camera.width * camera.height;
-        let (mut bin, mut horizontal, mut vertical) =
-            (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut bin, mut horizontal, mut vertical) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         let (mut lo, mut hi) = (RAYS, 0);
         let (sp, cp) = camera.mount.pitch.sin_cos();
         for k in 0..n {
@@ -82,7 +85,8 @@ impl DepthToRays {
                 free_to[b] = f32::INFINITY;
             }
         }
-        let seen: [bool; RAYS] = std::array::from_fn(|b| nearest[b] < RAY_MAX || free_to[b] >= RAY_MAX);
+        let seen: [bool; RAYS] =
+            std::array::from_fn(|b| nearest[b] < RAY_MAX || free_to[b] >= RAY_MAX);
         let (lo, hi) = self.covered;
         for i in 0..RAYS {
             out[i] = if seen[i] {

@@ -95,6 +95,8 @@ mod tests {
 
     #[test]
     fn empty_grid_is_infinitely_far() {
-        assert!(squared_edt(&[false; 12], 4, 3).iter().all(|d| d.is_infinite()));
+        assert!(squared_edt(&[false; 12], 4, 3)
+            .iter()
+            .all(|d| d.is_infinite()));
     }
 }

@@ -88,7 +88,12 @@ impl Subfield {
     /// subfield's edges, preferably at a distance from `from` within `distance`. When no
     /// reachable cell at that distance turns up in a bounded number of draws (a crowded level),
     /// the last reachable cell drawn is used.
-    pub fn sample_goal(&self, from: (f32, f32), distance: [f32; 2], rng: &mut impl Rng) -> (f32, f32) {
+    pub fn sample_goal(
+        &self,
+        from: (f32, f32),
+        distance: [f32; 2],
+        rng: &mut impl Rng,
+    ) -> (f32, f32) {
         let n = self.raster.n;
         let cell = self.raster.cell;
         let margin = self.clearance;

@@ -58,10 +58,10 @@ impl Raster {
     /// The cell holding `(x, y)`, or `None` off the raster.
     #[inline]
     pub fn cell_of(&self, x: f32, y: f32) -> Option<usize> {
-        let (i, j) = ((x / self.cell).floor(), (y / self.cell).floor());
-        let n = self.n as f32;
-        if i >= 0.0 && j >= 0.0 && i < n && j < n {
-            Some(j as usize * self.n + i as usize)
+        let size = self.size();
+        if x >= 0.0 && y >= 0.0 && x < size && y < size {
+            let (i, j) = ((x / self.cell) as usize, (y / self.cell) as usize);
+            Some(j.min(self.n - 1) * self.n + i.min(self.n - 1))
         } else {
             None
         }
@@ -101,6 +101,7 @@ mod tests {
         assert_eq!(r.height_at(6.0, 5.0), 0.0);
         let at = |x: f32, y: f32| r.clearance(r.cell_of(x, y).unwrap());
         assert_eq!(at(5.2, 5.1), 0.0);
-        assert!((at(6.5, 5.0) - 1.0).abs() <= 0.05, "{}", at(6.5, 5.0));
+        // From the cell centred at 6.525 to the box's last cell, centred at 5.475: 21 cells.
+        assert!((at(6.5, 5.0) - 1.05).abs() < 1e-5, "{}", at(6.5, 5.0));
     }
 }
