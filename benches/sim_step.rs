@@ -1,12 +1,16 @@
 //! The simulation step: env-steps per second of the vectorised wheeled environment, each a
 //! 0.02 s control step of 4 physics substeps with the height scan and 128 unified rays; the
-//! fast raster rays at N = 1, 64 and 1024, the depth-camera rays separately.
+//! fast raster rays at N = 1, 64 and 1024, the depth-camera rays separately, and the physics
+//! step alone.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
 use xnav::bench::goal_seeking_actions;
 use xnav::config::WheelConfig;
+use xnav::embodiment::WheeledBody;
 use xnav::env::{RaySource, VecEnv};
+use xnav::physics::WheeledSim;
+use xnav::terrain::TerrainGrid;
 
 fn step(c: &mut Criterion, name: &str, rays: RaySource, sizes: &[usize]) {
     let mut group = c.benchmark_group(name);
@@ -29,7 +33,28 @@ fn step(c: &mut Criterion, name: &str, rays: RaySource, sizes: &[usize]) {
     group.finish();
 }
 
+/// Physics alone, on one core: one body's control step among the obstacles of a subfield of
+/// the hardest level, driving a circle through them.
+fn physics_step(c: &mut Criterion) {
+    let cfg = WheelConfig::shipped();
+    let terrain = TerrainGrid::generate(&cfg.terrain, cfg.sensors.ground_threshold);
+    let field = &terrain.subfields[terrain.index(cfg.terrain.rows - 1, 0)];
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
+    let body = WheeledBody::sample(&cfg.embodiment, &mut rng);
+    let mut sim = WheeledSim::new(
+        &body,
+        cfg.env.substep_mode,
+        cfg.env.control_dt,
+        cfg.env.physics_substeps,
+    );
+    sim.set_obstacles(&field.obstacles);
+    let c0 = 0.5 * field.size();
+    sim.place(c0, c0, 0.0);
+    c.bench_function("physics_step", |b| b.iter(|| sim.step((1.0, 0.5))));
+}
+
 fn sim_step(c: &mut Criterion) {
+    physics_step(c);
     step(c, "sim_step_fast_rays", RaySource::Fast, &[1, 64, 1024]);
     step(c, "sim_step_camera_rays", RaySource::Camera, &[1, 64]);
 }
