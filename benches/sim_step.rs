@@ -41,12 +41,7 @@ fn physics_step(c: &mut Criterion) {
     let field = &terrain.subfields[terrain.index(cfg.terrain.rows - 1, 0)];
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
     let body = WheeledBody::sample(&cfg.embodiment, &mut rng);
-    let mut sim = WheeledSim::new(
-        &body,
-        cfg.env.substep_mode,
-        cfg.env.control_dt,
-        cfg.env.physics_substeps,
-    );
+    let mut sim = WheeledSim::configured(&body, &cfg.env);
     sim.set_obstacles(&field.obstacles);
     let c0 = 0.5 * field.size();
     sim.place(c0, c0, 0.0);

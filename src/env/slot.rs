@@ -52,12 +52,7 @@ impl Slot {
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
         rng.set_stream(stream);
         let body = WheeledBody::sample(&cfg.embodiment, &mut rng);
-        let mut sim = WheeledSim::new(
-            &body,
-            cfg.env.substep_mode,
-            cfg.env.control_dt,
-            cfg.env.physics_substeps,
-        );
+        let mut sim = WheeledSim::configured(&body, &cfg.env);
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
         let mount = CameraMount::from_config(&cfg.sensors.camera, body.length, body.height);
         let camera = (ctx.rays == RaySource::Camera).then(|| {

@@ -6,7 +6,7 @@
 //! the floor itself is a half-space collider that only the sensors see.
 
 use super::drive::{DiffDrive, DriveState};
-use crate::config::SubstepMode;
+use crate::config::{EnvConfig, SubstepMode};
 use crate::embodiment::{WheeledBody, WheeledShape};
 use crate::terrain::{Obstacle, ObstacleShape};
 use rapier3d::prelude::*;
@@ -123,6 +123,11 @@ impl WheeledSim {
             mass: body.mass,
             friction: 1.0,
         }
+    }
+
+    /// A world stepped as the environment configuration says.
+    pub fn configured(body: &WheeledBody, env: &EnvConfig) -> Self {
+        WheeledSim::new(body, env.substep_mode, env.control_dt, env.physics_substeps)
     }
 
     /// Replaces the obstacles with those of another subfield.
