@@ -10,6 +10,13 @@ pub enum Error {
     /// `message` already names the key and value and says what is allowed.
     #[error("{}: {message}", file.display())]
     Config { file: PathBuf, message: String },
+    /// A robot description (URDF) that cannot be read or is not a wheeled robot we can build,
+    /// or a robot name that is not known.
+    #[error("{source_name}: {message}")]
+    Robot {
+        source_name: String,
+        message: String,
+    },
     /// A file the program had to write could not be written.
     #[error("{}: {message}", file.display())]
     Output { file: PathBuf, message: String },

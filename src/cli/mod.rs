@@ -4,6 +4,7 @@
 
 mod bench;
 mod preview;
+mod robots;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -25,6 +26,8 @@ struct Cli {
 enum Command {
     /// Draw the world from above: subfields of several levels, bodies, rays and height scan.
     Preview(preview::Args),
+    /// List the named robots: type, mass, footprint, limits and cameras.
+    Robots,
     /// Measure throughput (env-steps per second of the simulator).
     #[command(subcommand)]
     Bench(bench::Bench),
@@ -44,6 +47,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Preview(args) => preview::run(args),
         Command::Bench(b) => bench::run(b),
+        Command::Robots => robots::run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

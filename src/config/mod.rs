@@ -3,9 +3,11 @@
 //! file, the key, the value and what is allowed.
 
 mod check;
+mod robot;
 mod wheel;
 
 pub use check::Check;
+pub use robot::*;
 pub use wheel::*;
 
 use crate::error::{Error, Result};

@@ -1,7 +1,12 @@
-//! Robot bodies: their parameter types and the random samplers of the training distribution.
+//! Robot bodies: their parameter types, the random samplers of the training distribution, URDF
+//! import, and the registry of named robots.
 
+mod named;
+mod urdf;
 mod wheeled;
 
+pub use named::{from_urdf, named, names, NamedRobot, RANDOM_WHEELED};
+pub use urdf::UrdfBody;
 pub use wheeled::{WheeledBody, WheeledShape};
 
 use rand::Rng;

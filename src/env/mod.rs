@@ -8,7 +8,7 @@ mod slot;
 use crate::config::WheelConfig;
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
-use crate::sensors::HeightScan;
+use crate::sensors::{CameraSpec, HeightScan};
 use crate::task::{Episode, Outcome};
 use crate::terrain::{Subfield, TerrainGrid};
 use rayon::prelude::*;
@@ -37,6 +37,37 @@ pub struct StepInfo {
     pub final_distance: f32,
 }
 
+/// One evaluation trial: a body with its camera on a subfield, and the episode it runs.
+#[derive(Clone, Debug)]
+pub struct Trial {
+    pub subfield: usize,
+    pub body: WheeledBody,
+    pub camera: CameraSpec,
+    pub episode: Episode,
+    pub yaw: f32,
+    pub stream: u64,
+}
+
+impl Context {
+    fn new(
+        cfg: &WheelConfig,
+        terrain: Arc<TerrainGrid>,
+        rays: RaySource,
+        auto_reset: bool,
+    ) -> Self {
+        let scan = HeightScan::new(&cfg.sensors.height_scan);
+        Context {
+            cfg: cfg.clone(),
+            layout: SensorLayout::wheeled(scan.len()),
+            scan,
+            terrain,
+            rays,
+            max_steps: cfg.episode_steps(),
+            auto_reset,
+        }
+    }
+}
+
 /// N environments of one configuration.
 pub struct VecEnv {
     ctx: Context,
@@ -60,16 +91,7 @@ impl VecEnv {
     /// envs are spread evenly over the subfields of levels `0..=initial_level_max`, neighbours
     /// sharing a subfield, so that the threads' caches hold the rasters they read.
     pub fn with_terrain(cfg: &WheelConfig, terrain: Arc<TerrainGrid>, rays: RaySource) -> Self {
-        let scan = HeightScan::new(&cfg.sensors.height_scan);
-        let layout = SensorLayout::wheeled(scan.len());
-        let ctx = Context {
-            cfg: cfg.clone(),
-            terrain,
-            scan,
-            layout,
-            rays,
-            max_steps: cfg.episode_steps(),
-        };
+        let ctx = Context::new(cfg, terrain, rays, true);
         let n = cfg.env.num_envs;
         let levels = (cfg.terrain.initial_level_max + 1).min(ctx.terrain.rows);
         let cols = ctx.terrain.cols;
@@ -78,17 +100,59 @@ impl VecEnv {
             .into_par_iter()
             .map(|i| {
                 let k = i * fields / n;
-                Slot::new(&ctx, i as u64, ctx.terrain.index(k / cols, k % cols))
+                Slot::sampled(&ctx, i as u64, ctx.terrain.index(k / cols, k % cols))
             })
             .collect();
-        let mut env = VecEnv {
+        let mut env = VecEnv::from_slots(ctx, slots);
+        env.reset_all();
+        env
+    }
+
+    /// One env per trial, each running its given episode once: when it ends the env stops and
+    /// its row keeps its last observation (`is_finished`). Random draws (observation noise,
+    /// domain randomisation) come from stream `trial.stream` of the configured seed.
+    pub fn trials(
+        cfg: &WheelConfig,
+        terrain: Arc<TerrainGrid>,
+        trials: &[Trial],
+        rays: RaySource,
+    ) -> Self {
+        let ctx = Context::new(cfg, terrain, rays, false);
+        let slots: Vec<Slot> = trials
+            .par_iter()
+            .map(|t| {
+                let mut slot = Slot::new(&ctx, t.stream, t.subfield, &t.body, &t.camera);
+                slot.begin(&ctx, t.episode, t.yaw);
+                slot
+            })
+            .collect();
+        let mut env = VecEnv::from_slots(ctx, slots);
+        let ctx = &env.ctx;
+        env.slots
+            .par_iter_mut()
+            .zip(env.obs.par_chunks_mut(ctx.layout.len))
+            .for_each(|(slot, row)| slot.observe(ctx, row));
+        env
+    }
+
+    fn from_slots(ctx: Context, slots: Vec<Slot>) -> Self {
+        let n = slots.len();
+        VecEnv {
             obs: vec![0.0; n * ctx.layout.len],
             infos: vec![StepInfo::default(); n],
             ctx,
             slots,
-        };
-        env.reset_all();
-        env
+        }
+    }
+
+    /// Whether env `i`'s trial has ended (always false with auto-reset).
+    pub fn is_finished(&self, i: usize) -> bool {
+        self.slots[i].finished
+    }
+
+    /// Ends env `i`'s trial now.
+    pub fn finish(&mut self, i: usize) {
+        self.slots[i].finished = true;
     }
 
     /// Starts a new episode in every env.

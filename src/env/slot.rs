@@ -6,7 +6,7 @@ use crate::embodiment::{uniform, WheeledBody};
 use crate::obs::SensorLayout;
 use crate::physics::WheeledSim;
 use crate::sensors::{
-    fast_rays, wheeled_proprio, CameraMount, DepthCamera, DepthToRays, HeightScan,
+    fast_rays, wheeled_proprio, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan,
 };
 use crate::task::{Episode, Outcome};
 use crate::terrain::TerrainGrid;
@@ -25,6 +25,8 @@ pub struct Context {
     pub layout: SensorLayout,
     pub rays: RaySource,
     pub max_steps: u32,
+    /// Envs start a new episode when one ends (training), or stop (evaluation trials).
+    pub auto_reset: bool,
 }
 
 /// The depth camera with its projection and its image buffer.
@@ -39,6 +41,8 @@ pub struct Slot {
     pub sim: WheeledSim,
     pub subfield: usize,
     pub episode: Episode,
+    /// Set when a trial's episode has ended (without auto-reset): the env no longer steps.
+    pub finished: bool,
     mount: CameraMount,
     camera: Option<Camera>,
     /// Commands of the last `MAX_DELAY + 1` steps, newest first, and this episode's delay.
@@ -47,18 +51,42 @@ pub struct Slot {
 }
 
 impl Slot {
-    pub fn new(ctx: &Context, stream: u64, subfield: usize) -> Self {
+    /// An env on `subfield` with `body` and its camera, drawing from random stream `stream`.
+    pub fn new(
+        ctx: &Context,
+        stream: u64,
+        subfield: usize,
+        body: &WheeledBody,
+        camera: &CameraSpec,
+    ) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(ctx.cfg.env.seed);
+        rng.set_stream(stream);
+        Self::with_rng(ctx, rng, subfield, body, camera)
+    }
+
+    /// A random body of the training distribution, drawn from stream `stream`.
+    pub fn sampled(ctx: &Context, stream: u64, subfield: usize) -> Self {
         let cfg = &ctx.cfg;
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
         rng.set_stream(stream);
         let body = WheeledBody::sample(&cfg.embodiment, &mut rng);
-        let mut sim = WheeledSim::configured(&body, &cfg.env);
+        let camera = CameraSpec::from_config(&cfg.sensors.camera, body.length, body.height);
+        Self::with_rng(ctx, rng, subfield, &body, &camera)
+    }
+
+    fn with_rng(
+        ctx: &Context,
+        rng: ChaCha8Rng,
+        subfield: usize,
+        body: &WheeledBody,
+        camera: &CameraSpec,
+    ) -> Self {
+        let mut sim = WheeledSim::configured(body, &ctx.cfg.env);
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
-        let mount = CameraMount::from_config(&cfg.sensors.camera, body.length, body.height);
-        let camera = (ctx.rays == RaySource::Camera).then(|| {
-            let camera = DepthCamera::from_config(&cfg.sensors.camera, body.length, body.height);
+        let camera_state = (ctx.rays == RaySource::Camera).then(|| {
+            let camera = camera.build();
             Camera {
-                unify: DepthToRays::new(&camera, cfg.sensors.ground_threshold),
+                unify: DepthToRays::new(&camera, ctx.cfg.sensors.ground_threshold),
                 depth: vec![0.0; camera.width * camera.height],
                 camera,
             }
@@ -73,8 +101,9 @@ impl Slot {
                 v_ref: 0.0,
                 step: 0,
             },
-            mount,
-            camera,
+            finished: false,
+            mount: camera.mount,
+            camera: camera_state,
             commands: [(0.0, 0.0); MAX_DELAY + 1],
             delay: 0,
         }
@@ -83,26 +112,36 @@ impl Slot {
     /// A new episode: randomised dynamics and delay, a start in the start zone with a random
     /// heading, a reachable goal and a reference speed.
     pub fn reset(&mut self, ctx: &Context) {
-        let cfg = &ctx.cfg;
-        let dr = &cfg.domain_rand;
         let field = &ctx.terrain.subfields[self.subfield];
-        let body = self.sim.body().clone();
-        let mass = body.mass * (1.0 + uniform(&mut self.rng, dr.added_mass));
+        let body = self.sim.body();
+        let (radius, max_speed) = (body.radius(), body.max_lin_vel);
+        let start = field.sample_start(radius, &mut self.rng);
+        let yaw = self
+            .rng
+            .random_range(-std::f32::consts::PI..std::f32::consts::PI);
+        let episode = Episode::sample(&ctx.cfg.task, field, start, max_speed, &mut self.rng);
+        self.begin(ctx, episode, yaw);
+    }
+
+    /// Starts `episode` facing `yaw`, with this episode's randomised dynamics and delay.
+    pub fn begin(&mut self, ctx: &Context, episode: Episode, yaw: f32) {
+        let dr = &ctx.cfg.domain_rand;
+        let mass = self.sim.body().mass * (1.0 + uniform(&mut self.rng, dr.added_mass));
         let friction = uniform(&mut self.rng, dr.friction);
         self.sim.set_dynamics(mass, friction);
         let [lo, hi] = dr.action_delay_steps;
         self.delay = self.rng.random_range(lo..=hi).min(MAX_DELAY);
         self.commands = [(0.0, 0.0); MAX_DELAY + 1];
-        let start = field.sample_start(body.radius(), &mut self.rng);
-        let yaw = self
-            .rng
-            .random_range(-std::f32::consts::PI..std::f32::consts::PI);
-        self.sim.place(start.0, start.1, yaw);
-        self.episode = Episode::sample(&cfg.task, field, start, body.max_lin_vel, &mut self.rng);
+        self.sim.place(episode.start.0, episode.start.1, yaw);
+        self.episode = episode;
+        self.finished = false;
     }
 
-    /// One control step; resets the env when its episode ends.
+    /// One control step; when the episode ends, starts the next or finishes the trial.
     pub fn step(&mut self, ctx: &Context, cmd: (f32, f32)) -> StepInfo {
+        if self.finished {
+            return StepInfo::default();
+        }
         self.commands.rotate_right(1);
         self.commands[0] = cmd;
         let collided = self.sim.step(self.commands[self.delay]);
@@ -119,7 +158,11 @@ impl Slot {
             info.final_distance = self.episode.distance_to_goal((x, y));
             info.success =
                 outcome == Outcome::TimeOut && info.final_distance <= ctx.cfg.task.goal_tolerance;
-            self.reset(ctx);
+            if ctx.auto_reset {
+                self.reset(ctx);
+            } else {
+                self.finished = true;
+            }
         }
         info
     }
@@ -133,6 +176,9 @@ impl Slot {
 
     /// Writes this env's observation row.
     pub fn observe(&mut self, ctx: &Context, row: &mut [f32]) {
+        if self.finished {
+            return;
+        }
         let l = &ctx.layout;
         let s = &ctx.cfg.sensors;
         let pose = self.sim.pose();

@@ -29,6 +29,36 @@ impl CameraMount {
     }
 }
 
+/// A camera's intrinsics and mount, without its per-pixel tables (cheap to keep per env).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSpec {
+    pub width: usize,
+    pub height: usize,
+    /// Horizontal field of view, rad.
+    pub hfov: f32,
+    /// Returns nearer than `range[0]` or farther than `range[1]` are dropped, m.
+    pub range: [f32; 2],
+    pub mount: CameraMount,
+}
+
+impl CameraSpec {
+    /// The configured simulated camera on a random body of `length` and `height`.
+    pub fn from_config(cfg: &CameraConfig, length: f32, height: f32) -> Self {
+        CameraSpec {
+            width: cfg.width,
+            height: cfg.height,
+            hfov: cfg.hfov_deg.to_radians(),
+            range: [cfg.min_range, cfg.max_range],
+            mount: CameraMount::from_config(cfg, length, height),
+        }
+    }
+
+    /// The camera with its per-pixel ray directions.
+    pub fn build(&self) -> DepthCamera {
+        DepthCamera::new(self.width, self.height, self.hfov, self.range, self.mount)
+    }
+}
+
 /// Intrinsics, mount and per-pixel ray directions of one camera.
 #[derive(Clone, Debug)]
 pub struct DepthCamera {
@@ -78,17 +108,6 @@ impl DepthCamera {
             dirs,
             cos_axis,
         }
-    }
-
-    /// The configured camera on a body of `length` and `height`.
-    pub fn from_config(cfg: &CameraConfig, length: f32, height: f32) -> Self {
-        DepthCamera::new(
-            cfg.width,
-            cfg.height,
-            cfg.hfov_deg.to_radians(),
-            [cfg.min_range, cfg.max_range],
-            CameraMount::from_config(cfg, length, height),
-        )
     }
 
     /// Unit direction of pixel `k` (row-major) in the base frame.

@@ -8,7 +8,7 @@ mod height_scan;
 mod proprio;
 mod unify;
 
-pub use camera::{CameraMount, DepthCamera};
+pub use camera::{CameraMount, CameraSpec, DepthCamera};
 pub use fast_rays::fast_rays;
 pub use height_scan::HeightScan;
 pub use proprio::wheeled_proprio;

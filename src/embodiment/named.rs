@@ -1,0 +1,89 @@
+//! The named robots: each a URDF the project wrote from `../shared/robot-facts/`, and a TOML
+//! beside it with what URDF does not hold. Both are compiled into the binary.
+
+use super::urdf::UrdfBody;
+use super::WheeledBody;
+use crate::config::RobotConfig;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// One robot: its body, and the sidecar's limits and cameras.
+#[derive(Clone, Debug)]
+pub struct NamedRobot {
+    pub name: String,
+    pub body: WheeledBody,
+    pub config: RobotConfig,
+}
+
+/// Stands for fresh bodies of the training distribution, one per trial.
+pub const RANDOM_WHEELED: &str = "random-wheeled";
+
+const ROBOTS: [(&str, &str, &str); 4] = [
+    (
+        "jackal",
+        include_str!("../../assets/robots/jackal.urdf"),
+        include_str!("../../assets/robots/jackal.toml"),
+    ),
+    (
+        "dingo",
+        include_str!("../../assets/robots/dingo.urdf"),
+        include_str!("../../assets/robots/dingo.toml"),
+    ),
+    (
+        "create3",
+        include_str!("../../assets/robots/create3.urdf"),
+        include_str!("../../assets/robots/create3.toml"),
+    ),
+    (
+        "turtlebot2",
+        include_str!("../../assets/robots/turtlebot2.urdf"),
+        include_str!("../../assets/robots/turtlebot2.toml"),
+    ),
+];
+
+/// The names `--robot` takes.
+pub fn names() -> Vec<&'static str> {
+    ROBOTS
+        .iter()
+        .map(|r| r.0)
+        .chain(std::iter::once(RANDOM_WHEELED))
+        .collect()
+}
+
+/// A named robot (not `random-wheeled`).
+pub fn named(name: &str) -> Result<NamedRobot> {
+    let Some(&(name, urdf, toml)) = ROBOTS.iter().find(|r| r.0 == name) else {
+        return Err(Error::Robot {
+            source_name: format!("--robot {name}"),
+            message: format!("unknown robot; known: {}", names().join(", ")),
+        });
+    };
+    let source = format!("assets/robots/{name}.urdf");
+    let urdf = UrdfBody::parse(urdf, &source)?;
+    let config: RobotConfig =
+        crate::config::parse(toml, Path::new(&format!("assets/robots/{name}.toml")))?;
+    Ok(NamedRobot {
+        name: name.to_string(),
+        body: urdf.body(&config),
+        config,
+    })
+}
+
+/// A robot from a user's URDF and, if given, its sidecar TOML.
+pub fn from_urdf(urdf: &Path, sidecar: Option<&Path>) -> Result<NamedRobot> {
+    let source = urdf.display().to_string();
+    let text = std::fs::read_to_string(urdf).map_err(|e| Error::Robot {
+        source_name: source.clone(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    let parsed = UrdfBody::parse(&text, &source)?;
+    let config = match sidecar {
+        Some(p) => crate::config::load(p)?,
+        None => RobotConfig::default_for(parsed.length, parsed.height),
+    };
+    Ok(NamedRobot {
+        name: parsed.name.clone(),
+        body: parsed.body(&config),
+        config,
+    })
+}
