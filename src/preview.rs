@@ -7,11 +7,12 @@
 //! per 0.8 m square, darker for heavier bodies.
 
 use crate::config::WheelConfig;
-use crate::embodiment::{WheeledBody, WheeledShape};
+use crate::embodiment::WheeledBody;
 use crate::env::{RaySource, VecEnv};
 use crate::error::{Error, Result};
 use crate::obs::ray_bearing;
-use crate::terrain::{Obstacle, ObstacleShape, Subfield};
+use crate::draw::{draw_body, draw_field, to_pixels, Area, DrawResult};
+use crate::terrain::Subfield;
 use plotters::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -91,10 +92,6 @@ pub fn draw(cfg: &WheelConfig, out: &Path) -> Result<()> {
     root.present().map_err(|e| fail(&e))
 }
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-type DrawResult<'a> =
-    std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
-
 fn draw_subfield<'a>(
     root: &Area<'a>,
     env: &VecEnv,
@@ -106,29 +103,13 @@ fn draw_subfield<'a>(
 ) -> DrawResult<'a> {
     let field: &Subfield = env.subfield(i);
     let size = field.size();
-    let s = field_px as f32 / size;
     // A sub-area per subfield clips what reaches past its edges.
     let root = &root
         .clone()
         .shrink((ox, oy), (field_px as u32, field_px as u32));
-    let to_px = move |x: f32, y: f32| ((x * s) as i32, ((size - y) * s) as i32);
+    let to_px = to_pixels(size, field_px);
 
-    let r = &field.raster;
-    for py in 0..field_px {
-        for px in 0..field_px {
-            let (x, y) = ((px as f32 + 0.5) / s, size - (py as f32 + 0.5) / s);
-            let h = r.height_at(x, y);
-            let g = (245.0 - 150.0 * (h / 1.0).min(1.0)) as u8;
-            root.draw_pixel((px, py), &RGBColor(g, g, g))?;
-        }
-    }
-    root.draw(&Rectangle::new(
-        [(0, 0), (field_px - 1, field_px - 1)],
-        BLACK.stroke_width(1),
-    ))?;
-    for o in &field.obstacles {
-        draw_obstacle(root, o, &to_px)?;
-    }
+    draw_field(root, field, field_px)?;
     let c = 0.5 * size;
     let ring: Vec<(i32, i32)> = (0..=64)
         .map(|k| {
@@ -176,76 +157,3 @@ fn draw_subfield<'a>(
     draw_body(root, env.body(i), pose, &to_px, RED)
 }
 
-fn draw_obstacle<'a>(
-    root: &Area<'a>,
-    o: &Obstacle,
-    to_px: &impl Fn(f32, f32) -> (i32, i32),
-) -> DrawResult<'a> {
-    let (s, c) = o.yaw.sin_cos();
-    let corners = |hx: f32, hy: f32| -> Vec<(i32, i32)> {
-        [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy), (-hx, -hy)]
-            .iter()
-            .map(|&(u, v)| to_px(o.x + c * u - s * v, o.y + s * u + c * v))
-            .collect()
-    };
-    match o.shape {
-        ObstacleShape::Box { hx, hy } => {
-            root.draw(&PathElement::new(corners(hx, hy), BLUE.stroke_width(2)))
-        }
-        ObstacleShape::Pyramid { hx, hy } => {
-            let ring = corners(hx, hy);
-            root.draw(&PathElement::new(
-                ring.clone(),
-                RGBColor(240, 140, 0).stroke_width(2),
-            ))?;
-            let apex = to_px(o.x, o.y);
-            for p in &ring[..4] {
-                root.draw(&PathElement::new(
-                    vec![*p, apex],
-                    RGBColor(240, 140, 0).stroke_width(1),
-                ))?;
-            }
-            Ok(())
-        }
-        ObstacleShape::Cylinder { radius } => {
-            let ring: Vec<(i32, i32)> = (0..=32)
-                .map(|k| {
-                    let a = k as f32 / 32.0 * std::f32::consts::TAU;
-                    to_px(o.x + radius * a.cos(), o.y + radius * a.sin())
-                })
-                .collect();
-            root.draw(&PathElement::new(
-                ring,
-                RGBColor(0, 150, 60).stroke_width(2),
-            ))
-        }
-    }
-}
-
-fn draw_body<'a>(
-    root: &Area<'a>,
-    b: &WheeledBody,
-    (x, y, yaw): (f32, f32, f32),
-    to_px: &impl Fn(f32, f32) -> (i32, i32),
-    colour: RGBColor,
-) -> DrawResult<'a> {
-    let (s, c) = yaw.sin_cos();
-    let at = |u: f32, v: f32| to_px(x + c * u - s * v, y + s * u + c * v);
-    let outline: Vec<(i32, i32)> = match b.shape {
-        WheeledShape::Box => {
-            let (hx, hy) = (0.5 * b.length, 0.5 * b.width);
-            vec![at(-hx, -hy), at(hx, -hy), at(hx, hy), at(-hx, hy)]
-        }
-        WheeledShape::Cylinder => (0..32)
-            .map(|k| {
-                let a = k as f32 / 32.0 * std::f32::consts::TAU;
-                at(0.5 * b.length * a.cos(), 0.5 * b.length * a.sin())
-            })
-            .collect(),
-    };
-    root.draw(&Polygon::new(outline, colour.mix(0.8).filled()))?;
-    root.draw(&PathElement::new(
-        vec![at(0.0, 0.0), at(0.5 * b.length + 0.1, 0.0)],
-        BLACK.stroke_width(2),
-    ))
-}

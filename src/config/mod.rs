@@ -3,10 +3,12 @@
 //! file, the key, the value and what is allowed.
 
 mod check;
+mod dwa;
 mod robot;
 mod wheel;
 
 pub use check::Check;
+pub use dwa::DwaConfig;
 pub use robot::*;
 pub use wheel::*;
 

@@ -225,6 +225,11 @@ impl VecEnv {
         &self.ctx.terrain.subfields[self.slots[i].subfield]
     }
 
+    /// Env `i`'s base-frame velocity `(v_x, v_y, ω)`.
+    pub fn velocity(&self, i: usize) -> (f32, f32, f32) {
+        self.slots[i].sim.velocity()
+    }
+
     pub fn episode(&self, i: usize) -> &Episode {
         &self.slots[i].episode
     }

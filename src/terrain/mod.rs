@@ -125,6 +125,23 @@ impl Subfield {
     }
 }
 
+/// The seed of layout `k` drawn from `seed`: training layouts have the top bit clear and
+/// held-out (evaluation) layouts have it set, so no evaluation layout is ever a training one.
+pub fn layout_seed(seed: u64, k: usize, held_out: bool) -> u64 {
+    let mix = |mut z: u64| {
+        // SplitMix64's finaliser (Steele, Lea & Flood 2014).
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let s = mix(seed ^ mix(k as u64 + 1));
+    if held_out {
+        s | 1 << 63
+    } else {
+        s & !(1 << 63)
+    }
+}
+
 /// The whole curriculum grid, subfield `row * cols + col` at level `row`.
 #[derive(Clone, Debug)]
 pub struct TerrainGrid {
@@ -139,14 +156,25 @@ impl TerrainGrid {
     pub fn generate(cfg: &TerrainConfig, threshold: f32) -> Self {
         let subfields = (0..cfg.rows * cfg.cols)
             .into_par_iter()
-            .map(|k| {
-                let seed = cfg.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (k as u64 + 1);
-                Subfield::generate(cfg, k / cfg.cols, seed, threshold)
-            })
+            .map(|k| Subfield::generate(cfg, k / cfg.cols, layout_seed(cfg.seed, k, false), threshold))
             .collect();
         TerrainGrid {
             rows: cfg.rows,
             cols: cfg.cols,
+            subfields,
+        }
+    }
+
+    /// `count` held-out layouts in one row, layout `k` at level `k mod rows`, so the levels are
+    /// drawn evenly (the evaluation protocol, paper §VI-A).
+    pub fn held_out(cfg: &TerrainConfig, count: usize, seed: u64, threshold: f32) -> Self {
+        let subfields = (0..count)
+            .into_par_iter()
+            .map(|k| Subfield::generate(cfg, k % cfg.rows, layout_seed(seed, k, true), threshold))
+            .collect();
+        TerrainGrid {
+            rows: 1,
+            cols: count,
             subfields,
         }
     }

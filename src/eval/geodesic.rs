@@ -1,0 +1,103 @@
+//! The geodesic shortest path ℓ of SPL (Anderson et al. 2018): the shortest path from start to
+//! goal on the obstacle raster inflated by the robot's radius. A* on the 8-connected grid finds
+//! the corridor; pulling the path taut (each waypoint joined to the farthest one it sees) turns
+//! it into an any-angle path, so that in free space ℓ is exactly the straight line.
+
+use crate::terrain::Raster;
+use pathfinding::prelude::astar;
+
+/// The free cells of `raster` for a robot of `radius`.
+pub struct FreeMap<'a> {
+    raster: &'a Raster,
+    radius: f32,
+}
+
+impl<'a> FreeMap<'a> {
+    pub fn new(raster: &'a Raster, radius: f32) -> Self {
+        FreeMap { raster, radius }
+    }
+
+    fn free(&self, c: usize) -> bool {
+        self.raster.clearance(c) > self.radius
+    }
+
+    /// Whether the straight segment from `a` to `b` stays on free cells (the cells holding `a`
+    /// and `b` themselves excepted, so a start or goal at the margin still has a path).
+    pub fn sees(&self, a: (f32, f32), b: (f32, f32)) -> bool {
+        let (ca, cb) = (self.raster.cell_of(a.0, a.1), self.raster.cell_of(b.0, b.1));
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        let steps = (len / (0.25 * self.raster.cell)).ceil().max(1.0) as usize;
+        (0..=steps).all(|k| {
+            let t = k as f32 / steps as f32;
+            match self.raster.cell_of(a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)) {
+                Some(c) => c == ca.unwrap_or(usize::MAX) || c == cb.unwrap_or(usize::MAX) || self.free(c),
+                None => false,
+            }
+        })
+    }
+
+    /// Length of the shortest path from `start` to `goal`, m, or `None` when none exists.
+    pub fn shortest_path(&self, start: (f32, f32), goal: (f32, f32)) -> Option<f32> {
+        if self.sees(start, goal) {
+            return Some((goal.0 - start.0).hypot(goal.1 - start.1));
+        }
+        let r = self.raster;
+        let n = r.n;
+        let (s, g) = (r.cell_of(start.0, start.1)?, r.cell_of(goal.0, goal.1)?);
+        // Integer costs in hundredths of a cell: 100 straight, 141 diagonal.
+        let octile = |c: usize| {
+            let (dx, dy) = ((c % n).abs_diff(g % n), (c / n).abs_diff(g / n));
+            (100 * dx.max(dy) + 41 * dx.min(dy)) as u32
+        };
+        let successors = |&c: &usize| {
+            let (i, j) = ((c % n) as isize, (c / n) as isize);
+            let mut out = Vec::with_capacity(8);
+            for (di, dj, cost) in [
+                (1, 0, 100),
+                (-1, 0, 100),
+                (0, 1, 100),
+                (0, -1, 100),
+                (1, 1, 141),
+                (1, -1, 141),
+                (-1, 1, 141),
+                (-1, -1, 141),
+            ] {
+                let (a, b) = (i + di, j + dj);
+                if a < 0 || b < 0 || a >= n as isize || b >= n as isize {
+                    continue;
+                }
+                let nb = b as usize * n + a as usize;
+                // A diagonal move may not cut the corner of an obstacle cell.
+                let corner_free = di == 0
+                    || dj == 0
+                    || (self.free(j as usize * n + a as usize) && self.free(b as usize * n + i as usize));
+                if (self.free(nb) || nb == g) && corner_free {
+                    out.push((nb, cost));
+                }
+            }
+            out
+        };
+        let (cells, _) = astar(&s, successors, |c| octile(*c), |&c| c == g)?;
+        let centre = |c: usize| (((c % n) as f32 + 0.5) * r.cell, ((c / n) as f32 + 0.5) * r.cell);
+        let mut points: Vec<(f32, f32)> = Vec::with_capacity(cells.len() + 2);
+        points.push(start);
+        points.extend(cells[1..cells.len().saturating_sub(1)].iter().map(|&c| centre(c)));
+        points.push(goal);
+        Some(self.taut_length(&points))
+    }
+
+    /// Length of `points` pulled taut: from each kept point, jump to the farthest point in sight.
+    fn taut_length(&self, points: &[(f32, f32)]) -> f32 {
+        let mut length = 0.0;
+        let mut i = 0;
+        while i + 1 < points.len() {
+            let mut j = points.len() - 1;
+            while j > i + 1 && !self.sees(points[i], points[j]) {
+                j -= 1;
+            }
+            length += (points[j].0 - points[i].0).hypot(points[j].1 - points[i].1);
+            i = j;
+        }
+        length
+    }
+}

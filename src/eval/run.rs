@@ -1,0 +1,139 @@
+//! Running one robot's trials with a policy: all trials side by side in one `VecEnv`, each
+//! stepped until its time runs out, it leaves its layout, or it has settled at the goal.
+
+use super::geodesic::FreeMap;
+use super::metrics::TrialResult;
+use crate::config::WheelConfig;
+use crate::env::{RaySource, Trial, VecEnv};
+use crate::policy::{Embodiment, Policy};
+use crate::task::Outcome;
+use crate::terrain::TerrainGrid;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::sync::Arc;
+
+/// A trial ends early once the robot has rested this long within the goal tolerance (below
+/// 0.05 m/s and 0.05 rad/s): it would end there.
+const SETTLE_STEPS: u32 = 50;
+/// Trials whose paths are kept for the plot: those on the first layout, at most this many.
+pub const PLOTTED: usize = 8;
+
+/// A recorded path, for the plot.
+#[derive(Clone, Debug)]
+pub struct Path {
+    pub trial: usize,
+    pub points: Vec<(f32, f32)>,
+    pub goal: (f32, f32),
+    pub success: bool,
+}
+
+/// Runs `trials` (their indices in `index`) on `grid` with `policy`.
+pub fn run(
+    cfg: &WheelConfig,
+    grid: Arc<TerrainGrid>,
+    trials: &[Trial],
+    index: &[usize],
+    rays: RaySource,
+    policy: &mut dyn Policy,
+    progress: &ProgressBar,
+) -> (Vec<TrialResult>, Vec<Path>) {
+    let n = trials.len();
+    let mut env = VecEnv::trials(cfg, grid.clone(), trials, rays);
+    let robots: Vec<Embodiment> = (0..n)
+        .map(|i| Embodiment {
+            body: trials[i].body.clone(),
+            ray_origin: (trials[i].camera.mount.x, trials[i].camera.mount.y),
+        })
+        .collect();
+    policy.reset(&robots, cfg.env.control_dt);
+    let tolerance = cfg.task.goal_tolerance;
+    let mut results: Vec<TrialResult> = (0..n)
+        .map(|i| {
+            let t = &trials[i];
+            let field = &grid.subfields[t.subfield];
+            let geodesic = FreeMap::new(&field.raster, t.body.radius())
+                .shortest_path(t.episode.start, t.episode.goal)
+                .expect("the protocol draws only goals with a path");
+            TrialResult {
+                trial: index[i],
+                layout: t.subfield,
+                level: field.level,
+                geodesic,
+                ..TrialResult::default()
+            }
+        })
+        .collect();
+    let mut paths: Vec<Path> = (0..n)
+        .filter(|&i| trials[i].subfield == 0)
+        .take(PLOTTED)
+        .map(|i| Path {
+            trial: i,
+            points: vec![trials[i].episode.start],
+            goal: trials[i].episode.goal,
+            success: false,
+        })
+        .collect();
+    let mut settled = vec![0u32; n];
+    let mut live = vec![true; n];
+    let mut last = (0..n).map(|i| env.pose(i)).collect::<Vec<_>>();
+    let mut touching = vec![false; n];
+    let mut actions = vec![0.0f32; 2 * n];
+    while live.iter().any(|&l| l) {
+        policy.act(env.layout(), env.obs(), &live, &mut actions);
+        env.step(&actions);
+        for i in (0..n).filter(|&i| live[i]) {
+            let info = env.infos()[i];
+            let pose = env.pose(i);
+            let r = &mut results[i];
+            r.steps += 1;
+            r.path_length += (pose.0 - last[i].0).hypot(pose.1 - last[i].1);
+            last[i] = pose;
+            if info.collided {
+                r.collision_steps += 1;
+                r.collisions += !touching[i] as u32;
+            }
+            touching[i] = info.collided;
+            let distance = env.episode(i).distance_to_goal((pose.0, pose.1));
+            if distance <= tolerance && r.time_to_goal.is_none() {
+                r.time_to_goal = Some(r.steps as f32 * cfg.env.control_dt);
+            }
+            let (v, _, w) = env.velocity(i);
+            settled[i] = if distance <= tolerance && v.abs() < 0.05 && w.abs() < 0.05 {
+                settled[i] + 1
+            } else {
+                0
+            };
+            if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {
+                if r.steps % 5 == 0 {
+                    p.points.push((pose.0, pose.1));
+                }
+            }
+            let ended = info.outcome != Outcome::Running || settled[i] >= SETTLE_STEPS;
+            if ended {
+                r.out_of_bounds = info.outcome == Outcome::OutOfBounds;
+                r.final_distance = distance;
+                r.success = !r.out_of_bounds && distance <= tolerance;
+                if !env.is_finished(i) {
+                    env.finish(i);
+                }
+                live[i] = false;
+                progress.inc(1);
+                if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {
+                    p.points.push((pose.0, pose.1));
+                    p.success = r.success;
+                }
+            }
+        }
+    }
+    (results, paths)
+}
+
+/// A progress bar over `n` trials.
+pub fn progress_bar(n: usize) -> ProgressBar {
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {pos}/{len} trials, {elapsed} elapsed, ETA {eta}")
+            .expect("a valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}

@@ -1,0 +1,196 @@
+//! The Dynamic Window Approach (Fox, Burgard & Thrun, "The dynamic window approach to collision
+//! avoidance", IEEE RAM 1997), in the form move_base's local planner made familiar: every
+//! `period_s` it samples (v, ω) in the window the accelerations reach within one period,
+//! simulates each as a circular arc, drops arcs that would collide (or could not brake before an
+//! obstacle), and takes the best of α·heading + β·clearance + γ·velocity + δ·progress.
+//!
+//! It sees only the unified rays, the goal in the base frame and its measured (v, ω), and keeps
+//! the rays in a local obstacle map placed by its own odometry.
+
+use super::costmap::Costmap;
+use super::{Embodiment, Policy};
+use crate::config::DwaConfig;
+use crate::obs::{ray_directions, SensorLayout, RAYS, RAY_MAX};
+use rayon::prelude::*;
+use std::f32::consts::PI;
+
+/// One env's planner state.
+struct State {
+    robot: Embodiment,
+    map: Costmap,
+    /// Odometry pose, integrated from the measured velocity.
+    pose: (f32, f32, f32),
+    command: (f32, f32),
+    since_plan: f32,
+    points: Vec<(f32, f32)>,
+}
+
+/// The DWA baseline for a batch of envs.
+pub struct Dwa {
+    cfg: DwaConfig,
+    control_dt: f32,
+    states: Vec<State>,
+}
+
+impl Dwa {
+    pub fn new(cfg: DwaConfig) -> Self {
+        Dwa {
+            cfg,
+            control_dt: 0.02,
+            states: Vec::new(),
+        }
+    }
+}
+
+impl Policy for Dwa {
+    fn name(&self) -> String {
+        "dwa".into()
+    }
+
+    fn reset(&mut self, robots: &[Embodiment], control_dt: f32) {
+        self.control_dt = control_dt;
+        self.states = robots
+            .iter()
+            .map(|r| State {
+                robot: r.clone(),
+                map: Costmap::new(self.cfg.map_cell_m),
+                pose: (0.0, 0.0, 0.0),
+                command: (0.0, 0.0),
+                since_plan: f32::INFINITY,
+                points: Vec::new(),
+            })
+            .collect();
+    }
+
+    fn act(&mut self, layout: &SensorLayout, obs: &[f32], live: &[bool], actions: &mut [f32]) {
+        let (cfg, dt) = (&self.cfg, self.control_dt);
+        self.states
+            .par_iter_mut()
+            .zip(obs.par_chunks(layout.len))
+            .zip(live.par_iter())
+            .zip(actions.par_chunks_mut(2))
+            .for_each(|(((s, row), &live), a)| {
+                if !live {
+                    return;
+                }
+                let (v, w) = s.step(cfg, layout, row, dt);
+                a[0] = v;
+                a[1] = w;
+            });
+    }
+}
+
+/// The smallest absolute angle equal to `a`.
+fn wrap(a: f32) -> f32 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+impl State {
+    fn step(&mut self, cfg: &DwaConfig, l: &SensorLayout, row: &[f32], dt: f32) -> (f32, f32) {
+        let (v, w) = (row[l.proprio.start], row[l.proprio.start + 1]);
+        let (x, y, th) = self.pose;
+        let mid = th + 0.5 * w * dt;
+        self.pose = (x + v * dt * mid.cos(), y + v * dt * mid.sin(), wrap(th + w * dt));
+        self.since_plan += dt;
+        if self.since_plan + 1e-6 < cfg.period_s {
+            return self.command;
+        }
+        self.since_plan = 0.0;
+        self.map_rays(&row[l.rays.clone()]);
+        let (x, y, th) = self.pose;
+        let (gx, gy) = (row[l.goal.start], row[l.goal.start + 1]);
+        let goal = (x + th.cos() * gx - th.sin() * gy, y + th.sin() * gx + th.cos() * gy);
+        self.command = if gx.hypot(gy) < cfg.goal_stop_m {
+            (0.0, 0.0)
+        } else {
+            self.plan(cfg, (v, w), goal, row[l.v_ref])
+        };
+        self.command
+    }
+
+    /// Adds the current rays to the obstacle map.
+    fn map_rays(&mut self, rays: &[f32]) {
+        let (x, y, th) = self.pose;
+        let (s, c) = th.sin_cos();
+        let (ox, oy) = self.robot.ray_origin;
+        let origin = (x + c * ox - s * oy, y + s * ox + c * oy);
+        for (&d, &(cb, sb)) in rays.iter().zip(ray_directions()).take(RAYS) {
+            let dir = (c * cb - s * sb, s * cb + c * sb);
+            self.map.ray(origin, dir, d, d < RAY_MAX);
+        }
+    }
+
+    /// The best admissible (v, ω) in the dynamic window, or a turn toward the goal in place when
+    /// none is.
+    fn plan(&mut self, cfg: &DwaConfig, (v0, w0): (f32, f32), goal: (f32, f32), v_ref: f32) -> (f32, f32) {
+        let b = &self.robot.body;
+        let (x, y, th) = self.pose;
+        self.points.clear();
+        self.map.obstacles_near((x, y), cfg.map_range_m, &mut self.points);
+        let radius = b.radius() + cfg.safety_margin_m;
+        let v_cap = b.max_lin_vel.min(v_ref.max(0.05));
+        let dv = b.max_lin_acc * cfg.period_s;
+        let dw = b.max_ang_acc * cfg.period_s;
+        let (v_lo, v_hi) = ((v0 - dv).max(0.0), (v0 + dv).min(v_cap));
+        let (w_lo, w_hi) = ((w0 - dw).max(-b.max_ang_vel), (w0 + dw).min(b.max_ang_vel));
+        let d0 = (goal.0 - x).hypot(goal.1 - y);
+        let mut best = None;
+        let mut best_score = f32::NEG_INFINITY;
+        for i in 0..cfg.v_samples {
+            let v = v_lo + (v_hi - v_lo).max(0.0) * i as f32 / (cfg.v_samples - 1) as f32;
+            // Long enough to brake to a stop within the simulated arc (Fox's admissibility).
+            let horizon = cfg.sim_time_s.max(v / b.max_lin_acc + cfg.sim_dt_s);
+            for j in 0..cfg.w_samples {
+                let w = w_lo + (w_hi - w_lo).max(0.0) * j as f32 / (cfg.w_samples - 1) as f32;
+                let Some((end, clearance)) = self.rollout(cfg, (x, y, th), (v, w), horizon, radius) else {
+                    continue;
+                };
+                let to_goal = (goal.1 - end.1).atan2(goal.0 - end.0);
+                let heading = 1.0 - wrap(to_goal - end.2).abs() / PI;
+                let clear = clearance.min(cfg.clearance_cap_m) / cfg.clearance_cap_m;
+                let speed = v / v_cap;
+                let gained = (d0 - (goal.0 - end.0).hypot(goal.1 - end.1)) / (v_cap * horizon);
+                let score = cfg.heading_weight * heading
+                    + cfg.clearance_weight * clear
+                    + cfg.velocity_weight * speed
+                    + cfg.progress_weight * gained;
+                if score > best_score {
+                    best_score = score;
+                    best = Some((v, w));
+                }
+            }
+        }
+        best.unwrap_or_else(|| {
+            let bearing = wrap((goal.1 - y).atan2(goal.0 - x) - th);
+            (0.0, bearing.signum() * b.max_ang_vel.min(w0.abs() + dw))
+        })
+    }
+
+    /// Simulates the arc `(v, ω)` from `pose`: its end pose and the smallest clearance along
+    /// it, or `None` when the footprint circle of `radius` would touch an obstacle.
+    fn rollout(
+        &self,
+        cfg: &DwaConfig,
+        (mut x, mut y, mut th): (f32, f32, f32),
+        (v, w): (f32, f32),
+        horizon: f32,
+        radius: f32,
+    ) -> Option<((f32, f32, f32), f32)> {
+        let steps = (horizon / cfg.sim_dt_s).ceil() as usize;
+        let mut clearance = f32::INFINITY;
+        for _ in 0..steps {
+            let mid = th + 0.5 * w * cfg.sim_dt_s;
+            x += v * cfg.sim_dt_s * mid.cos();
+            y += v * cfg.sim_dt_s * mid.sin();
+            th += w * cfg.sim_dt_s;
+            for &(px, py) in &self.points {
+                let d = (px - x).hypot(py - y) - radius;
+                if d <= 0.0 {
+                    return None;
+                }
+                clearance = clearance.min(d);
+            }
+        }
+        Some(((x, y, th), clearance))
+    }
+}
