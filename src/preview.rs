@@ -7,11 +7,11 @@
 //! per 0.8 m square, darker for heavier bodies.
 
 use crate::config::WheelConfig;
+use crate::draw::{draw_body, draw_field, to_pixels, Area, DrawResult};
 use crate::embodiment::WheeledBody;
 use crate::env::{RaySource, VecEnv};
 use crate::error::{Error, Result};
 use crate::obs::ray_bearing;
-use crate::draw::{draw_body, draw_field, to_pixels, Area, DrawResult};
 use crate::terrain::Subfield;
 use plotters::prelude::*;
 use rand::SeedableRng;
@@ -156,4 +156,3 @@ fn draw_subfield<'a>(
     }
     draw_body(root, env.body(i), pose, &to_px, RED)
 }
-

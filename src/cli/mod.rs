@@ -3,6 +3,7 @@
 //! exit with 2 as well.
 
 mod bench;
+mod eval;
 mod preview;
 mod robots;
 
@@ -26,6 +27,8 @@ struct Cli {
 enum Command {
     /// Draw the world from above: subfields of several levels, bodies, rays and height scan.
     Preview(preview::Args),
+    /// Evaluate a policy on robots with the paper's protocol: SR and SPL, table, JSON, plot.
+    Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
     /// Measure throughput (env-steps per second of the simulator).
@@ -48,6 +51,7 @@ pub fn main() -> ExitCode {
         Command::Preview(args) => preview::run(args),
         Command::Bench(b) => bench::run(b),
         Command::Robots => robots::run(),
+        Command::Eval(args) => eval::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

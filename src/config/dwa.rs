@@ -20,6 +20,9 @@ pub struct DwaConfig {
     pub goal_stop_m: f32,
     pub map_cell_m: f32,
     pub map_range_m: f32,
+    pub route_period_s: f32,
+    pub route_window_m: f32,
+    pub lookahead_m: f32,
 }
 
 impl DwaConfig {
@@ -53,5 +56,8 @@ impl Validate for DwaConfig {
         c.within("goal_stop_m", self.goal_stop_m, 0.0, 2.0);
         c.within("map_cell_m", self.map_cell_m, 0.02, 0.5);
         c.within("map_range_m", self.map_range_m, 0.5, 10.0);
+        c.within("route_period_s", self.route_period_s, 0.02, 10.0);
+        c.within("route_window_m", self.route_window_m, 1.0, 15.0);
+        c.within("lookahead_m", self.lookahead_m, 0.1, 5.0);
     }
 }

@@ -113,6 +113,11 @@ impl WheeledBody {
         }
     }
 
+    /// Radius of the largest vertical cylinder inside the base, m.
+    pub fn inscribed_radius(&self) -> f32 {
+        0.5 * self.length.min(self.width)
+    }
+
     /// Moment of inertia about the vertical axis of a solid base of `mass`, kg·m².
     pub fn yaw_inertia(&self, mass: f32) -> f32 {
         match self.shape {

@@ -29,8 +29,13 @@ impl<'a> FreeMap<'a> {
         let steps = (len / (0.25 * self.raster.cell)).ceil().max(1.0) as usize;
         (0..=steps).all(|k| {
             let t = k as f32 / steps as f32;
-            match self.raster.cell_of(a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)) {
-                Some(c) => c == ca.unwrap_or(usize::MAX) || c == cb.unwrap_or(usize::MAX) || self.free(c),
+            match self
+                .raster
+                .cell_of(a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+            {
+                Some(c) => {
+                    c == ca.unwrap_or(usize::MAX) || c == cb.unwrap_or(usize::MAX) || self.free(c)
+                }
                 None => false,
             }
         })
@@ -70,7 +75,8 @@ impl<'a> FreeMap<'a> {
                 // A diagonal move may not cut the corner of an obstacle cell.
                 let corner_free = di == 0
                     || dj == 0
-                    || (self.free(j as usize * n + a as usize) && self.free(b as usize * n + i as usize));
+                    || (self.free(j as usize * n + a as usize)
+                        && self.free(b as usize * n + i as usize));
                 if (self.free(nb) || nb == g) && corner_free {
                     out.push((nb, cost));
                 }
@@ -78,10 +84,19 @@ impl<'a> FreeMap<'a> {
             out
         };
         let (cells, _) = astar(&s, successors, |c| octile(*c), |&c| c == g)?;
-        let centre = |c: usize| (((c % n) as f32 + 0.5) * r.cell, ((c / n) as f32 + 0.5) * r.cell);
+        let centre = |c: usize| {
+            (
+                ((c % n) as f32 + 0.5) * r.cell,
+                ((c / n) as f32 + 0.5) * r.cell,
+            )
+        };
         let mut points: Vec<(f32, f32)> = Vec::with_capacity(cells.len() + 2);
         points.push(start);
-        points.extend(cells[1..cells.len().saturating_sub(1)].iter().map(|&c| centre(c)));
+        points.extend(
+            cells[1..cells.len().saturating_sub(1)]
+                .iter()
+                .map(|&c| centre(c)),
+        );
         points.push(goal);
         Some(self.taut_length(&points))
     }

@@ -76,7 +76,11 @@ mod tests {
         assert_eq!(trial(true, 4.0, 3.6).spl(), 1.0);
         // A failure counts 0 however good its path.
         assert_eq!(trial(false, 4.0, 4.0).spl(), 0.0);
-        let set = [trial(true, 4.0, 5.0), trial(false, 3.0, 1.0), trial(true, 2.0, 2.0)];
+        let set = [
+            trial(true, 4.0, 5.0),
+            trial(false, 3.0, 1.0),
+            trial(true, 2.0, 2.0),
+        ];
         assert!((spl(&set) - (0.8 + 0.0 + 1.0) / 3.0).abs() < 1e-9);
         assert!((success_rate(&set) - 2.0 / 3.0).abs() < 1e-9);
         assert_eq!(spl(&[]), 0.0);

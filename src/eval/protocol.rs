@@ -61,18 +61,29 @@ impl Protocol {
 
     /// The held-out layouts.
     pub fn layouts(&self, cfg: &WheelConfig) -> TerrainGrid {
-        TerrainGrid::held_out(&cfg.terrain, self.layouts, self.seed, cfg.sensors.ground_threshold)
+        TerrainGrid::held_out(
+            &cfg.terrain,
+            self.layouts,
+            self.seed,
+            cfg.sensors.ground_threshold,
+        )
     }
 
     /// The trials for `robot`: trial `t` on layout `t mod layouts`, its draws from stream `t` of
     /// the held-out seed, so every robot meets the same layouts in the same order. A start and
     /// goal are redrawn until the goal has a path for this robot's radius; trials without one
     /// after 64 draws are left out and counted (the second value).
-    pub fn trials(&self, cfg: &WheelConfig, grid: &TerrainGrid, robot: &RobotChoice) -> (Vec<Trial>, usize) {
+    pub fn trials(
+        &self,
+        cfg: &WheelConfig,
+        grid: &TerrainGrid,
+        robot: &RobotChoice,
+    ) -> (Vec<Trial>, usize) {
         let mut trials = Vec::with_capacity(self.trials);
         let mut infeasible = 0;
         for t in 0..self.trials {
-            let mut rng = ChaCha8Rng::seed_from_u64(crate::terrain::layout_seed(self.seed, 0, true));
+            let mut rng =
+                ChaCha8Rng::seed_from_u64(crate::terrain::layout_seed(self.seed, 0, true));
             rng.set_stream(t as u64);
             let (body, camera) = match robot {
                 RobotChoice::Named(r) => (r.body.clone(), self.camera_of(cfg, r)),

@@ -80,7 +80,10 @@ pub fn run(
     while live.iter().any(|&l| l) {
         policy.act(env.layout(), env.obs(), &live, &mut actions);
         env.step(&actions);
-        for i in (0..n).filter(|&i| live[i]) {
+        for i in 0..n {
+            if !live[i] {
+                continue;
+            }
             let info = env.infos()[i];
             let pose = env.pose(i);
             let r = &mut results[i];
@@ -103,7 +106,7 @@ pub fn run(
                 0
             };
             if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {
-                if r.steps % 5 == 0 {
+                if r.steps.is_multiple_of(5) {
                     p.points.push((pose.0, pose.1));
                 }
             }
@@ -131,9 +134,11 @@ pub fn run(
 pub fn progress_bar(n: usize) -> ProgressBar {
     let bar = ProgressBar::new(n as u64);
     bar.set_style(
-        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {pos}/{len} trials, {elapsed} elapsed, ETA {eta}")
-            .expect("a valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix:>14} [{bar:30}] {pos}/{len} trials, {elapsed} elapsed, ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
     );
     bar
 }

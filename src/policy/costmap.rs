@@ -49,7 +49,10 @@ impl Costmap {
     pub fn obstacles_near(&self, (x, y): (f32, f32), range: f32, out: &mut Vec<(f32, f32)>) {
         let half = 0.5 * EXTENT;
         let k = (range / self.cell).ceil() as isize;
-        let (ci, cj) = (((x + half) / self.cell) as isize, ((y + half) / self.cell) as isize);
+        let (ci, cj) = (
+            ((x + half) / self.cell) as isize,
+            ((y + half) / self.cell) as isize,
+        );
         for j in (cj - k).max(0)..=(cj + k).min(self.n as isize - 1) {
             for i in (ci - k).max(0)..=(ci + k).min(self.n as isize - 1) {
                 if self.occupied[j as usize * self.n + i as usize] {
@@ -63,5 +66,91 @@ impl Costmap {
                 }
             }
         }
+    }
+}
+
+impl Costmap {
+    /// A shortest path from `from` to `to` on the map within `window` metres of `from`, unseen
+    /// cells taken as free (move_base's global planner on its costmap): A* on the 8-connected
+    /// cells of that window, where cells nearer an obstacle than `lethal` (the robot's inscribed
+    /// radius) are blocked and cells nearer than `inflated` (its circumscribed radius) cost
+    /// ten times as much, so routes keep clear wherever they can. The waypoints run from
+    /// `from` to `to`; `None` when no path exists in the window.
+    pub fn global_path(
+        &self,
+        from: (f32, f32),
+        to: (f32, f32),
+        lethal: f32,
+        inflated: f32,
+        window: f32,
+    ) -> Option<Vec<(f32, f32)>> {
+        let half = 0.5 * EXTENT;
+        let k = (window / self.cell).ceil() as isize;
+        let cell_of = |p: (f32, f32)| {
+            (
+                ((p.0 + half) / self.cell) as isize,
+                ((p.1 + half) / self.cell) as isize,
+            )
+        };
+        let (ci, cj) = cell_of(from);
+        let (i0, j0) = ((ci - k).max(0), (cj - k).max(0));
+        let (i1, j1) = (
+            (ci + k).min(self.n as isize - 1),
+            (cj + k).min(self.n as isize - 1),
+        );
+        let (w, h) = ((i1 - i0 + 1) as usize, (j1 - j0 + 1) as usize);
+        let occupied: Vec<bool> = (0..w * h)
+            .map(|c| self.occupied[(j0 as usize + c / w) * self.n + i0 as usize + c % w])
+            .collect();
+        let d2 = crate::terrain::edt::squared_edt(&occupied, w, h);
+        let (lethal, inflated) = ((lethal / self.cell).powi(2), (inflated / self.cell).powi(2));
+        let local = |(i, j): (isize, isize)| -> Option<usize> {
+            (i >= i0 && i <= i1 && j >= j0 && j <= j1)
+                .then(|| (j - j0) as usize * w + (i - i0) as usize)
+        };
+        let start = local((ci, cj))?;
+        // A goal outside the window is approached through the window cell nearest to it.
+        let (gi, gj) = cell_of(to);
+        let goal = local((gi.clamp(i0, i1), gj.clamp(j0, j1)))?;
+        let free = |c: usize| d2[c] > lethal || c == start || c == goal;
+        let weight = |c: usize| if d2[c] > inflated { 1 } else { 10 };
+        let (gx, gy) = (goal % w, goal / w);
+        let heuristic = |c: &usize| {
+            let (dx, dy) = ((c % w).abs_diff(gx), (c / w).abs_diff(gy));
+            (100 * dx.max(dy) + 41 * dx.min(dy)) as u32
+        };
+        let successors = |&c: &usize| {
+            let (x, y) = ((c % w) as isize, (c / w) as isize);
+            [
+                (1, 0, 100),
+                (-1, 0, 100),
+                (0, 1, 100),
+                (0, -1, 100),
+                (1, 1, 141),
+                (1, -1, 141),
+                (-1, 1, 141),
+                (-1, -1, 141),
+            ]
+            .into_iter()
+            .filter_map(move |(dx, dy, cost)| {
+                let (a, b) = (x + dx, y + dy);
+                (a >= 0 && b >= 0 && a < w as isize && b < h as isize)
+                    .then(|| (b as usize * w + a as usize, cost))
+            })
+            .filter(|&(nb, _)| free(nb))
+            .map(|(nb, cost)| (nb, cost * weight(nb)))
+            .collect::<Vec<_>>()
+        };
+        let (cells, _) =
+            pathfinding::prelude::astar(&start, successors, heuristic, |&c| c == goal)?;
+        let centre = |c: usize| {
+            (
+                ((i0 as usize + c % w) as f32 + 0.5) * self.cell - half,
+                ((j0 as usize + c / w) as f32 + 0.5) * self.cell - half,
+            )
+        };
+        let mut path: Vec<(f32, f32)> = cells.into_iter().map(centre).collect();
+        path.push(to);
+        Some(path)
     }
 }

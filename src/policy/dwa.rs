@@ -5,7 +5,10 @@
 //! obstacle), and takes the best of α·heading + β·clearance + γ·velocity + δ·progress.
 //!
 //! It sees only the unified rays, the goal in the base frame and its measured (v, ω), and keeps
-//! the rays in a local obstacle map placed by its own odometry.
+//! the rays in an obstacle map placed by its own odometry. As in move_base, a global planner
+//! (A* on that map, obstacles inflated by the robot's radius, unseen cells free) routes around
+//! what has been seen, and the window's heading and progress terms aim at a look-ahead point on
+//! that route, so the planner does not stall in front of an obstacle between it and the goal.
 
 use super::costmap::Costmap;
 use super::{Embodiment, Policy};
@@ -22,7 +25,10 @@ struct State {
     pose: (f32, f32, f32),
     command: (f32, f32),
     since_plan: f32,
+    since_route: f32,
     points: Vec<(f32, f32)>,
+    /// The global route to the goal on the obstacle map, in odometry coordinates.
+    route: Vec<(f32, f32)>,
 }
 
 /// The DWA baseline for a batch of envs.
@@ -57,7 +63,9 @@ impl Policy for Dwa {
                 pose: (0.0, 0.0, 0.0),
                 command: (0.0, 0.0),
                 since_plan: f32::INFINITY,
+                since_route: f32::INFINITY,
                 points: Vec::new(),
+                route: Vec::new(),
             })
             .collect();
     }
@@ -90,8 +98,13 @@ impl State {
         let (v, w) = (row[l.proprio.start], row[l.proprio.start + 1]);
         let (x, y, th) = self.pose;
         let mid = th + 0.5 * w * dt;
-        self.pose = (x + v * dt * mid.cos(), y + v * dt * mid.sin(), wrap(th + w * dt));
+        self.pose = (
+            x + v * dt * mid.cos(),
+            y + v * dt * mid.sin(),
+            wrap(th + w * dt),
+        );
         self.since_plan += dt;
+        self.since_route += dt;
         if self.since_plan + 1e-6 < cfg.period_s {
             return self.command;
         }
@@ -99,13 +112,40 @@ impl State {
         self.map_rays(&row[l.rays.clone()]);
         let (x, y, th) = self.pose;
         let (gx, gy) = (row[l.goal.start], row[l.goal.start + 1]);
-        let goal = (x + th.cos() * gx - th.sin() * gy, y + th.sin() * gx + th.cos() * gy);
-        self.command = if gx.hypot(gy) < cfg.goal_stop_m {
-            (0.0, 0.0)
-        } else {
-            self.plan(cfg, (v, w), goal, row[l.v_ref])
-        };
+        let goal = (
+            x + th.cos() * gx - th.sin() * gy,
+            y + th.sin() * gx + th.cos() * gy,
+        );
+        if gx.hypot(gy) < cfg.goal_stop_m {
+            self.command = (0.0, 0.0);
+            return self.command;
+        }
+        if self.since_route >= cfg.route_period_s || self.route.is_empty() {
+            self.since_route = 0.0;
+            let b = &self.robot.body;
+            let (lethal, inflated) = (b.inscribed_radius(), b.radius() + cfg.safety_margin_m);
+            self.route = self
+                .map
+                .global_path((x, y), goal, lethal, inflated, cfg.route_window_m)
+                .unwrap_or_else(|| vec![goal]);
+        }
+        let carrot = self.carrot(cfg.lookahead_m, goal);
+        self.command = self.plan(cfg, (v, w), carrot, row[l.v_ref]);
         self.command
+    }
+
+    /// The point of the route `lookahead` ahead of the robot (the goal near its end).
+    fn carrot(&self, lookahead: f32, goal: (f32, f32)) -> (f32, f32) {
+        let (x, y, _) = self.pose;
+        let d = |p: &(f32, f32)| (p.0 - x).hypot(p.1 - y);
+        let nearest = (0..self.route.len())
+            .min_by(|&a, &b| d(&self.route[a]).total_cmp(&d(&self.route[b])))
+            .unwrap_or(0);
+        self.route[nearest..]
+            .iter()
+            .find(|p| d(p) >= lookahead)
+            .copied()
+            .unwrap_or(goal)
     }
 
     /// Adds the current rays to the obstacle map.
@@ -120,13 +160,20 @@ impl State {
         }
     }
 
-    /// The best admissible (v, ω) in the dynamic window, or a turn toward the goal in place when
-    /// none is.
-    fn plan(&mut self, cfg: &DwaConfig, (v0, w0): (f32, f32), goal: (f32, f32), v_ref: f32) -> (f32, f32) {
+    /// The best admissible (v, ω) in the dynamic window toward `goal` (the route's look-ahead
+    /// point), or a turn toward it in place when none is admissible.
+    fn plan(
+        &mut self,
+        cfg: &DwaConfig,
+        (v0, w0): (f32, f32),
+        goal: (f32, f32),
+        v_ref: f32,
+    ) -> (f32, f32) {
         let b = &self.robot.body;
         let (x, y, th) = self.pose;
         self.points.clear();
-        self.map.obstacles_near((x, y), cfg.map_range_m, &mut self.points);
+        self.map
+            .obstacles_near((x, y), cfg.map_range_m, &mut self.points);
         let radius = b.radius() + cfg.safety_margin_m;
         let v_cap = b.max_lin_vel.min(v_ref.max(0.05));
         let dv = b.max_lin_acc * cfg.period_s;
@@ -142,7 +189,8 @@ impl State {
             let horizon = cfg.sim_time_s.max(v / b.max_lin_acc + cfg.sim_dt_s);
             for j in 0..cfg.w_samples {
                 let w = w_lo + (w_hi - w_lo).max(0.0) * j as f32 / (cfg.w_samples - 1) as f32;
-                let Some((end, clearance)) = self.rollout(cfg, (x, y, th), (v, w), horizon, radius) else {
+                let Some((end, clearance)) = self.rollout(cfg, (x, y, th), (v, w), horizon, radius)
+                else {
                     continue;
                 };
                 let to_goal = (goal.1 - end.1).atan2(goal.0 - end.0);

@@ -3,7 +3,7 @@
 //! turns into rapier colliders) and as a height raster with a distance field (which the fast
 //! sensors read), built from the same numbers.
 
-mod edt;
+pub mod edt;
 mod generate;
 mod obstacle;
 mod raster;
@@ -156,7 +156,14 @@ impl TerrainGrid {
     pub fn generate(cfg: &TerrainConfig, threshold: f32) -> Self {
         let subfields = (0..cfg.rows * cfg.cols)
             .into_par_iter()
-            .map(|k| Subfield::generate(cfg, k / cfg.cols, layout_seed(cfg.seed, k, false), threshold))
+            .map(|k| {
+                Subfield::generate(
+                    cfg,
+                    k / cfg.cols,
+                    layout_seed(cfg.seed, k, false),
+                    threshold,
+                )
+            })
             .collect();
         TerrainGrid {
             rows: cfg.rows,

@@ -1,0 +1,141 @@
+//! `xnav eval --robot jackal,dingo --policy dwa [--trials N] [--json FILE] [--plot FILE.png]`
+
+use super::{wheel_config, ConfigArg};
+use serde_json::json;
+use std::path::PathBuf;
+use xnav::config::DwaConfig;
+use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
+use xnav::env::RaySource;
+use xnav::eval::{evaluate, table, CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
+use xnav::policy::{Dwa, Policy};
+use xnav::Error;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Robots, comma-separated: jackal, dingo, create3, turtlebot2, random-wheeled (see `xnav robots`).
+    #[arg(long, value_delimiter = ',', default_value = "jackal")]
+    robot: Vec<String>,
+    /// Evaluate a differential-drive robot described by this URDF instead of named robots.
+    #[arg(long, value_name = "URDF", conflicts_with = "robot")]
+    urdf: Option<PathBuf>,
+    /// The URDF robot's limits and camera mount (the schema of assets/robots/*.toml).
+    #[arg(long, value_name = "TOML", requires = "urdf")]
+    robot_config: Option<PathBuf>,
+    /// `dwa`, the classical baseline, or a checkpoint file.
+    #[arg(long, default_value = "dwa")]
+    policy: String,
+    /// DWA weights and sampling (default: the shipped configs/dwa.toml).
+    #[arg(long, value_name = "TOML")]
+    dwa_config: Option<PathBuf>,
+    /// Trials per robot, spread over the 100 held-out layouts.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    trials: u32,
+    /// Seed of the held-out layouts and trials (disjoint from every training seed).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The robots' simulated 90° cameras, or their own.
+    #[arg(long, value_enum, default_value = "sim")]
+    camera: CameraChoice,
+    /// Rays from the depth camera (as on the robot) or the fast raster rays (quicker).
+    #[arg(long, value_enum, default_value = "camera")]
+    rays: Rays,
+    /// Write every figure and the settings as JSON.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Draw the first layout with a few trials' paths.
+    #[arg(long, value_name = "FILE.png")]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Rays {
+    Camera,
+    Fast,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let cfg = wheel_config(args.config.config.as_deref())?;
+    let robots: Vec<(String, RobotChoice)> = match &args.urdf {
+        Some(path) => {
+            let r = from_urdf(path, args.robot_config.as_deref())?;
+            vec![(r.name.clone(), RobotChoice::Named(r))]
+        }
+        None => args
+            .robot
+            .iter()
+            .map(|name| {
+                Ok(if name == RANDOM_WHEELED {
+                    (name.clone(), RobotChoice::RandomWheeled)
+                } else {
+                    (name.clone(), RobotChoice::Named(named(name)?))
+                })
+            })
+            .collect::<xnav::Result<_>>()?,
+    };
+    let dwa_cfg = match &args.dwa_config {
+        Some(p) => xnav::config::load(p)?,
+        None => DwaConfig::shipped(),
+    };
+    let mut policy: Box<dyn Policy> = match args.policy.as_str() {
+        "dwa" => Box::new(Dwa::new(dwa_cfg.clone())),
+        path => {
+            let message = if std::path::Path::new(path).exists() {
+                "not a checkpoint this build can load: learned policies arrive with `xnav train-expert`; use `--policy dwa`".to_string()
+            } else {
+                "no such checkpoint; policies: dwa, or a checkpoint file".to_string()
+            };
+            return Err(Error::config(path, message).into());
+        }
+    };
+    let protocol = Protocol {
+        trials: args.trials as usize,
+        layouts: LAYOUTS,
+        max_steps: MAX_STEPS,
+        seed: args.seed,
+        camera: args.camera,
+    };
+    let rays = match args.rays {
+        Rays::Camera => RaySource::Camera,
+        Rays::Fast => RaySource::Fast,
+    };
+    let summaries = evaluate(
+        &cfg,
+        &protocol,
+        &robots,
+        policy.as_mut(),
+        rays,
+        args.plot.as_deref(),
+    )?;
+    print!("{}", table(&summaries));
+    for s in &summaries {
+        println!(
+            "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, {} infeasible, {:.0} s",
+            s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.infeasible, s.wall_s
+        );
+    }
+    if let Some(path) = &args.json {
+        let doc = json!({
+            "settings": {
+                "protocol": protocol,
+                "rays": match rays { RaySource::Camera => "camera", RaySource::Fast => "fast" },
+                "policy": args.policy,
+                "dwa": dwa_cfg,
+                "config": cfg,
+                "threads": rayon::current_num_threads(),
+                "xnav": env!("CARGO_PKG_VERSION"),
+            },
+            "results": summaries,
+        });
+        let text = serde_json::to_string_pretty(&doc)?;
+        std::fs::write(path, text).map_err(|e| Error::Output {
+            file: path.clone(),
+            message: format!("cannot write the JSON: {e}"),
+        })?;
+    }
+    if let Some(p) = &args.plot {
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,61 @@
+//! `xnav eval`: the paper's protocol (§VI-A), success rate and SPL with geodesic shortest paths,
+//! for named robots, random bodies of the training distribution, or a user's URDF, against any
+//! `Policy`.
+
+mod geodesic;
+mod metrics;
+mod plot;
+mod protocol;
+mod report;
+mod run;
+
+pub use geodesic::FreeMap;
+pub use metrics::{spl, success_rate, TrialResult};
+pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
+pub use report::{table, Summary};
+pub use run::run as run_trials;
+
+use crate::config::WheelConfig;
+use crate::env::RaySource;
+use crate::error::Result;
+use crate::policy::Policy;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Evaluates `policy` on each of `robots` (name, choice) under `protocol`; draws the first
+/// layout's paths into `plot` when given.
+pub fn evaluate(
+    cfg: &WheelConfig,
+    protocol: &Protocol,
+    robots: &[(String, RobotChoice)],
+    policy: &mut dyn Policy,
+    rays: RaySource,
+    plot: Option<&std::path::Path>,
+) -> Result<Vec<Summary>> {
+    let sim = protocol.sim_config(cfg);
+    let grid = Arc::new(protocol.layouts(&sim));
+    let mut summaries = Vec::new();
+    let mut paths = Vec::new();
+    for (name, robot) in robots {
+        let t0 = Instant::now();
+        let (trials, infeasible) = protocol.trials(&sim, &grid, robot);
+        let index: Vec<usize> = (0..trials.len()).collect();
+        let bar = run::progress_bar(trials.len());
+        bar.set_prefix(name.clone());
+        let (results, robot_paths) =
+            run::run(&sim, grid.clone(), &trials, &index, rays, policy, &bar);
+        bar.finish_and_clear();
+        summaries.push(Summary::new(
+            &policy.name(),
+            name,
+            &results,
+            infeasible,
+            t0.elapsed().as_secs_f64(),
+        ));
+        paths.push(robot_paths);
+    }
+    if let Some(out) = plot {
+        plot::draw(&grid.subfields[0], &paths, out)?;
+    }
+    Ok(summaries)
+}
