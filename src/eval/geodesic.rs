@@ -1,10 +1,10 @@
 //! The geodesic shortest path ℓ of SPL (Anderson et al. 2018): the shortest path from start to
-//! goal on the obstacle raster inflated by the robot's radius. A* on the 8-connected grid finds
-//! the corridor; pulling the path taut (each waypoint joined to the farthest one it sees) turns
+//! goal on the obstacle raster inflated by the robot's radius. A* on the grid finds the
+//! corridor; pulling the path taut (each waypoint joined to the farthest one it sees) turns
 //! it into an any-angle path, so that in free space ℓ is exactly the straight line.
 
+use crate::terrain::grid_astar;
 use crate::terrain::Raster;
-use pathfinding::prelude::astar;
 
 /// The free cells of `raster` for a robot of `radius`.
 pub struct FreeMap<'a> {
@@ -49,41 +49,7 @@ impl<'a> FreeMap<'a> {
         let r = self.raster;
         let n = r.n;
         let (s, g) = (r.cell_of(start.0, start.1)?, r.cell_of(goal.0, goal.1)?);
-        // Integer costs in hundredths of a cell: 100 straight, 141 diagonal.
-        let octile = |c: usize| {
-            let (dx, dy) = ((c % n).abs_diff(g % n), (c / n).abs_diff(g / n));
-            (100 * dx.max(dy) + 41 * dx.min(dy)) as u32
-        };
-        let successors = |&c: &usize| {
-            let (i, j) = ((c % n) as isize, (c / n) as isize);
-            let mut out = Vec::with_capacity(8);
-            for (di, dj, cost) in [
-                (1, 0, 100),
-                (-1, 0, 100),
-                (0, 1, 100),
-                (0, -1, 100),
-                (1, 1, 141),
-                (1, -1, 141),
-                (-1, 1, 141),
-                (-1, -1, 141),
-            ] {
-                let (a, b) = (i + di, j + dj);
-                if a < 0 || b < 0 || a >= n as isize || b >= n as isize {
-                    continue;
-                }
-                let nb = b as usize * n + a as usize;
-                // A diagonal move may not cut the corner of an obstacle cell.
-                let corner_free = di == 0
-                    || dj == 0
-                    || (self.free(j as usize * n + a as usize)
-                        && self.free(b as usize * n + i as usize));
-                if (self.free(nb) || nb == g) && corner_free {
-                    out.push((nb, cost));
-                }
-            }
-            out
-        };
-        let (cells, _) = astar(&s, successors, |c| octile(*c), |&c| c == g)?;
+        let cells = grid_astar(n, n, s, g, |c| self.free(c).then_some(1))?;
         let centre = |c: usize| {
             (
                 ((c % n) as f32 + 0.5) * r.cell,

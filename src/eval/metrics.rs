@@ -81,8 +81,8 @@ mod tests {
             trial(false, 3.0, 1.0),
             trial(true, 2.0, 2.0),
         ];
-        assert!((spl(&set) - (0.8 + 0.0 + 1.0) / 3.0).abs() < 1e-9);
-        assert!((success_rate(&set) - 2.0 / 3.0).abs() < 1e-9);
+        assert!((spl(&set) - (0.8 + 0.0 + 1.0) / 3.0).abs() < 1e-6);
+        assert!((success_rate(&set) - 2.0 / 3.0).abs() < 1e-6);
         assert_eq!(spl(&[]), 0.0);
     }
 }

@@ -1,6 +1,8 @@
 //! The DWA's local obstacle map: a grid in its odometry frame that ray endpoints mark and ray
 //! segments clear, as move_base's costmap does with a laser scan.
 
+use crate::terrain::{grid_astar, squared_edt};
+
 /// Edge of the square the map covers around the first pose, m: a subfield's diagonal fits.
 const EXTENT: f32 = 30.0;
 
@@ -67,12 +69,10 @@ impl Costmap {
             }
         }
     }
-}
 
-impl Costmap {
     /// A shortest path from `from` to `to` on the map within `window` metres of `from`, unseen
     /// cells taken as free (move_base's global planner on its costmap): A* on the 8-connected
-    /// cells of that window, where cells nearer an obstacle than `lethal` (the robot's inscribed
+    /// cells of that window (`grid_astar`), where cells nearer an obstacle than `lethal` (the robot's inscribed
     /// radius) are blocked and cells nearer than `inflated` (its circumscribed radius) cost
     /// ten times as much, so routes keep clear wherever they can. The waypoints run from
     /// `from` to `to`; `None` when no path exists in the window.
@@ -102,7 +102,7 @@ impl Costmap {
         let occupied: Vec<bool> = (0..w * h)
             .map(|c| self.occupied[(j0 as usize + c / w) * self.n + i0 as usize + c % w])
             .collect();
-        let d2 = crate::terrain::edt::squared_edt(&occupied, w, h);
+        let d2 = squared_edt(&occupied, w, h);
         let (lethal, inflated) = ((lethal / self.cell).powi(2), (inflated / self.cell).powi(2));
         let local = |(i, j): (isize, isize)| -> Option<usize> {
             (i >= i0 && i <= i1 && j >= j0 && j <= j1)
@@ -112,37 +112,16 @@ impl Costmap {
         // A goal outside the window is approached through the window cell nearest to it.
         let (gi, gj) = cell_of(to);
         let goal = local((gi.clamp(i0, i1), gj.clamp(j0, j1)))?;
-        let free = |c: usize| d2[c] > lethal || c == start || c == goal;
-        let weight = |c: usize| if d2[c] > inflated { 1 } else { 10 };
-        let (gx, gy) = (goal % w, goal / w);
-        let heuristic = |c: &usize| {
-            let (dx, dy) = ((c % w).abs_diff(gx), (c / w).abs_diff(gy));
-            (100 * dx.max(dy) + 41 * dx.min(dy)) as u32
+        let weight = |c: usize| {
+            if d2[c] <= lethal {
+                None
+            } else if d2[c] <= inflated {
+                Some(10)
+            } else {
+                Some(1)
+            }
         };
-        let successors = |&c: &usize| {
-            let (x, y) = ((c % w) as isize, (c / w) as isize);
-            [
-                (1, 0, 100),
-                (-1, 0, 100),
-                (0, 1, 100),
-                (0, -1, 100),
-                (1, 1, 141),
-                (1, -1, 141),
-                (-1, 1, 141),
-                (-1, -1, 141),
-            ]
-            .into_iter()
-            .filter_map(move |(dx, dy, cost)| {
-                let (a, b) = (x + dx, y + dy);
-                (a >= 0 && b >= 0 && a < w as isize && b < h as isize)
-                    .then(|| (b as usize * w + a as usize, cost))
-            })
-            .filter(|&(nb, _)| free(nb))
-            .map(|(nb, cost)| (nb, cost * weight(nb)))
-            .collect::<Vec<_>>()
-        };
-        let (cells, _) =
-            pathfinding::prelude::astar(&start, successors, heuristic, |&c| c == goal)?;
+        let cells = grid_astar(w, h, start, goal, weight)?;
         let centre = |c: usize| {
             (
                 ((i0 as usize + c % w) as f32 + 0.5) * self.cell - half,

@@ -3,13 +3,16 @@
 //! turns into rapier colliders) and as a height raster with a distance field (which the fast
 //! sensors read), built from the same numbers.
 
-pub mod edt;
+mod edt;
 mod generate;
+mod grid_path;
 mod obstacle;
 mod raster;
 mod reach;
 
+pub use edt::squared_edt;
 pub use generate::difficulty;
+pub use grid_path::grid_astar;
 pub use obstacle::{Obstacle, ObstacleShape};
 pub use raster::Raster;
 
