@@ -44,7 +44,9 @@ pub struct Trial {
     pub body: WheeledBody,
     pub camera: CameraSpec,
     pub episode: Episode,
+    /// Initial heading, rad.
     pub yaw: f32,
+    /// The trial's number in its protocol, and the random stream its env draws from.
     pub stream: u64,
 }
 

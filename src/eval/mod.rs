@@ -13,7 +13,6 @@ pub use geodesic::FreeMap;
 pub use metrics::{spl, success_rate, TrialResult};
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
 pub use report::{table, Summary};
-pub use run::run as run_trials;
 
 use crate::config::WheelConfig;
 use crate::env::RaySource;
@@ -39,11 +38,9 @@ pub fn evaluate(
     for (name, robot) in robots {
         let t0 = Instant::now();
         let (trials, infeasible) = protocol.trials(&sim, &grid, robot);
-        let index: Vec<usize> = (0..trials.len()).collect();
         let bar = run::progress_bar(trials.len());
         bar.set_prefix(name.clone());
-        let (results, robot_paths) =
-            run::run(&sim, grid.clone(), &trials, &index, rays, policy, &bar);
+        let (results, robot_paths) = run::run(&sim, grid.clone(), &trials, rays, policy, &bar);
         bar.finish_and_clear();
         summaries.push(Summary::new(
             &policy.name(),

@@ -26,12 +26,11 @@ pub struct Path {
     pub success: bool,
 }
 
-/// Runs `trials` (their indices in `index`) on `grid` with `policy`.
+/// Runs `trials` on `grid` with `policy`.
 pub fn run(
     cfg: &WheelConfig,
     grid: Arc<TerrainGrid>,
     trials: &[Trial],
-    index: &[usize],
     rays: RaySource,
     policy: &mut dyn Policy,
     progress: &ProgressBar,
@@ -54,7 +53,7 @@ pub fn run(
                 .shortest_path(t.episode.start, t.episode.goal)
                 .expect("the protocol draws only goals with a path");
             TrialResult {
-                trial: index[i],
+                trial: t.stream as usize,
                 layout: t.subfield,
                 level: field.level,
                 geodesic,
