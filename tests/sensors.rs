@@ -4,7 +4,7 @@ use xnav::config::{SubstepMode, WheelConfig};
 use xnav::embodiment::{WheeledBody, WheeledShape};
 use xnav::obs::{ray_bearing, RAYS, RAY_MAX};
 use xnav::physics::WheeledSim;
-use xnav::sensors::{fast_rays, CameraMount, DepthCamera, DepthToRays, HeightScan};
+use xnav::sensors::{fast_rays, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan};
 use xnav::terrain::{Obstacle, ObstacleShape, Raster};
 
 const CELL: f32 = 0.05;
@@ -26,12 +26,23 @@ fn camera_rays(obstacles: &[Obstacle], camera: &DepthCamera) -> [f32; RAYS] {
     let mut sim = WheeledSim::new(&body, SubstepMode::Solver, 0.02, 4);
     sim.set_obstacles(obstacles);
     // The base sits behind the camera so that the camera is at (4, 5).
-    sim.place(4.0 - camera.mount.x, 5.0, 0.0);
-    let mut depth = vec![0.0; camera.width * camera.height];
+    sim.place(4.0 - camera.spec.mount.x, 5.0, 0.0);
+    let mut depth = vec![0.0; camera.spec.width * camera.spec.height];
     camera.render(sim.world(), sim.base_handle(), sim.pose(), &mut depth);
     let mut rays = [0.0; RAYS];
     DepthToRays::new(camera, 0.05).convert(&depth, &mut rays);
     rays
+}
+
+/// A camera of `width × height` pixels and `hfov_deg` field of view, seeing 0–10 m.
+fn camera(width: usize, height: usize, hfov_deg: f32, mount: CameraMount) -> DepthCamera {
+    DepthCamera::new(CameraSpec {
+        width,
+        height,
+        hfov: hfov_deg.to_radians(),
+        range: [0.0, 10.0],
+        mount,
+    })
 }
 
 fn mount() -> CameraMount {
@@ -50,7 +61,7 @@ fn rays_toward_a_known_box_read_its_distance_within_one_cell() {
         let raster = Raster::build(&o, 10.0, CELL, 0.05);
         let mut fast = [0.0; RAYS];
         fast_rays(&raster, (4.0, 5.0, 0.0), &mut fast);
-        let camera = DepthCamera::new(128, 72, 90f32.to_radians(), [0.0, 10.0], mount());
+        let camera = camera(128, 72, 90.0, mount());
         let cam = camera_rays(&o, &camera);
         for i in 0..RAYS {
             // The wall spans y in [1, 9]: rays that pass its end are not checked.
@@ -77,7 +88,7 @@ fn a_narrow_camera_fills_only_its_own_bearings() {
     // 60° field of view and 64 × 48 pixels: fewer columns than rays, so bins are interpolated;
     // bearings the camera cannot see read the far clamp. Tilted down by 10°, its pixels reach
     // bearings of ±32.4° at the bottom corners and ±28.6° at the top ones.
-    let camera = DepthCamera::new(64, 48, 60f32.to_radians(), [0.0, 10.0], mount());
+    let camera = camera(64, 48, 60.0, mount());
     let cam = camera_rays(&[wall(2.0)], &camera);
     for (i, d) in cam.iter().enumerate() {
         let b = ray_bearing(i);
@@ -92,11 +103,10 @@ fn a_narrow_camera_fills_only_its_own_bearings() {
 
 #[test]
 fn the_floor_is_not_an_obstacle() {
-    let camera = DepthCamera::new(
+    let camera = camera(
         128,
         72,
-        90f32.to_radians(),
-        [0.0, 10.0],
+        90.0,
         CameraMount {
             pitch: 40f32.to_radians(),
             ..mount()

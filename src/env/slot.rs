@@ -84,10 +84,10 @@ impl Slot {
         let mut sim = WheeledSim::configured(body, &ctx.cfg.env);
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
         let camera_state = (ctx.rays == RaySource::Camera).then(|| {
-            let camera = camera.build();
+            let camera = DepthCamera::new(*camera);
             Camera {
                 unify: DepthToRays::new(&camera, ctx.cfg.sensors.ground_threshold),
-                depth: vec![0.0; camera.width * camera.height],
+                depth: vec![0.0; camera.spec.width * camera.spec.height],
                 camera,
             }
         });

@@ -140,16 +140,11 @@ impl Protocol {
                 range: [n.min_range, n.max_range],
                 mount: mount(n.pitch_deg),
             },
-            _ => {
-                let c = &cfg.sensors.camera;
-                CameraSpec {
-                    width: c.width,
-                    height: c.height,
-                    hfov: c.hfov_deg.to_radians(),
-                    range: [c.min_range, c.max_range],
-                    mount: mount(m.pitch_deg),
-                }
-            }
+            // The simulated camera's intrinsics, at the robot's own mount.
+            _ => CameraSpec {
+                mount: mount(m.pitch_deg),
+                ..CameraSpec::from_config(&cfg.sensors.camera, 0.0, 0.0)
+            },
         }
     }
 }

@@ -52,22 +52,12 @@ impl CameraSpec {
             mount: CameraMount::from_config(cfg, length, height),
         }
     }
-
-    /// The camera with its per-pixel ray directions.
-    pub fn build(&self) -> DepthCamera {
-        DepthCamera::new(self.width, self.height, self.hfov, self.range, self.mount)
-    }
 }
 
-/// Intrinsics, mount and per-pixel ray directions of one camera.
+/// A camera with its per-pixel ray directions.
 #[derive(Clone, Debug)]
 pub struct DepthCamera {
-    pub width: usize,
-    pub height: usize,
-    pub hfov: f32,
-    pub min_range: f32,
-    pub max_range: f32,
-    pub mount: CameraMount,
+    pub spec: CameraSpec,
     /// Unit ray direction of each pixel in the base frame, row-major.
     dirs: Vec<Vector>,
     /// Cosine between each pixel's ray and the optical axis (ray length × cos = z-depth).
@@ -76,13 +66,14 @@ pub struct DepthCamera {
 
 impl DepthCamera {
     /// A camera with square pixels and the principal point at the image centre.
-    pub fn new(
-        width: usize,
-        height: usize,
-        hfov: f32,
-        range: [f32; 2],
-        mount: CameraMount,
-    ) -> Self {
+    pub fn new(spec: CameraSpec) -> Self {
+        let CameraSpec {
+            width,
+            height,
+            hfov,
+            mount,
+            ..
+        } = spec;
         let f = 0.5 * width as f32 / (0.5 * hfov).tan();
         let (cx, cy) = (0.5 * width as f32, 0.5 * height as f32);
         let (sp, cp) = mount.pitch.sin_cos();
@@ -99,12 +90,7 @@ impl DepthCamera {
             }
         }
         DepthCamera {
-            width,
-            height,
-            hfov,
-            min_range: range[0],
-            max_range: range[1],
-            mount,
+            spec,
             dirs,
             cos_axis,
         }
@@ -125,15 +111,16 @@ impl DepthCamera {
         depth: &mut [f32],
     ) {
         let rot = Rotation::from_rotation_z(yaw);
-        let m = &self.mount;
+        let m = &self.spec.mount;
+        let [min_range, max_range] = self.spec.range;
         let origin = Vector::new(x, y, 0.0) + rot * Vector::new(m.x, m.y, m.z);
         let qp =
             world.query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(exclude));
         for ((out, dir), cos) in depth.iter_mut().zip(&self.dirs).zip(&self.cos_axis) {
             let ray = Ray::new(origin, rot * *dir);
-            let max_toi = self.max_range / cos;
+            let max_toi = max_range / cos;
             *out = match qp.cast_ray(&ray, max_toi, true) {
-                Some((_, toi)) if toi * cos >= self.min_range => toi * cos,
+                Some((_, toi)) if toi * cos >= min_range => toi * cos,
                 _ => 0.0,
             };
         }

@@ -28,14 +28,14 @@ pub struct DepthToRays {
 impl DepthToRays {
     /// Points lower than `ground_threshold` above the floor count as floor.
     pub fn new(camera: &DepthCamera, ground_threshold: f32) -> Self {
-        let n = camera.width * camera.height;
+        let n = camera.spec.width * camera.spec.height;
         let (mut bin, mut horizontal, mut vertical) = (
             Vec::with_capacity(n),
             Vec::with_capacity(n),
             Vec::with_capacity(n),
         );
         let (mut lo, mut hi) = (RAYS, 0);
-        let (sp, cp) = camera.mount.pitch.sin_cos();
+        let (sp, cp) = camera.spec.mount.pitch.sin_cos();
         for k in 0..n {
             let d = camera.pixel_dir(k);
             // Cosine to the optical axis, which is (cos p, 0, −sin p) in the base frame.
@@ -53,7 +53,7 @@ impl DepthToRays {
             bin,
             horizontal,
             vertical,
-            camera_z: camera.mount.z,
+            camera_z: camera.spec.mount.z,
             ground_threshold,
             covered: (lo, hi),
         }
