@@ -1,9 +1,16 @@
-//! `xnav bench sim`: env-steps per second of the vectorised environment, with the settings that
-//! produced them, as one JSON object.
+//! `xnav bench sim`: env-steps per second of the vectorised environment; `xnav bench learner`:
+//! samples per second of one PPO epoch at the configured network sizes. Each reports the
+//! settings that produced it as one JSON object.
 
-use crate::config::{SubstepMode, WheelConfig};
+use crate::config::{ActivationKind, SubstepMode, WheelConfig};
 use crate::env::{RaySource, VecEnv};
+use crate::nn::{train_device, ActorCritic};
 use crate::obs::SensorLayout;
+use crate::obs::{ExpertLayout, WHEELED_ACTION};
+use crate::rl::ppo::Ppo;
+use crate::rl::storage::Rollout;
+use crate::sensors::HeightScan;
+use rand::{Rng, SeedableRng};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -58,6 +65,7 @@ pub fn sim(cfg: &WheelConfig, steps: usize, rays: RaySource) -> SimBench {
         rays: match rays {
             RaySource::Fast => "fast",
             RaySource::Camera => "camera",
+            RaySource::Off => "off",
         },
         control_dt: cfg.env.control_dt,
         physics_substeps: cfg.env.physics_substeps,
@@ -67,6 +75,70 @@ pub fn sim(cfg: &WheelConfig, steps: usize, rays: RaySource) -> SimBench {
         wall_s,
         env_steps: n * steps,
         env_steps_per_s: (n * steps) as f64 / wall_s,
+        peak_rss_mib: peak_rss_mib(),
+    }
+}
+
+/// What a learner benchmark measured.
+#[derive(Debug, Serialize)]
+pub struct LearnerBench {
+    pub bench: &'static str,
+    pub activation: ActivationKind,
+    pub actor_hidden: Vec<usize>,
+    pub critic_hidden: Vec<usize>,
+    pub observation: usize,
+    pub samples: usize,
+    pub minibatches: usize,
+    pub threads: usize,
+    /// Wall time of each timed epoch, s.
+    pub epoch_s: Vec<f64>,
+    /// Samples through forward, backward and Adam per second, from the fastest epoch.
+    pub samples_per_s: f64,
+    pub peak_rss_mib: Option<f64>,
+}
+
+/// Times `epochs` single PPO epochs over a random rollout of the configured size
+/// (`env.num_envs × ppo.steps_per_env` samples in `ppo.minibatches` minibatches).
+pub fn learner(cfg: &WheelConfig, epochs: usize) -> LearnerBench {
+    let layout = ExpertLayout::wheeled(HeightScan::new(&cfg.sensors.height_scan).len());
+    let dev = train_device();
+    dev.seed(0);
+    let model = ActorCritic::new(layout.len, WHEELED_ACTION, &cfg.policy, &dev);
+    let mut ppo_cfg = cfg.ppo.clone();
+    ppo_cfg.epochs = 1;
+    let mut ppo = Ppo::new(model, ppo_cfg, dev);
+    let (steps, envs) = (cfg.ppo.steps_per_env, cfg.env.num_envs);
+    let mut rollout = Rollout::new(steps, envs, layout.len, WHEELED_ACTION);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    for x in rollout.obs.iter_mut().chain(rollout.actions.iter_mut()) {
+        *x = rng.random_range(-1.0..1.0);
+    }
+    for r in rollout.rewards.iter_mut() {
+        *r = rng.random_range(-1.0..1.0);
+    }
+    rollout.log_probs.fill(-2.0);
+    rollout.log_std = vec![0.0; WHEELED_ACTION];
+    rollout.compute_returns(&vec![0.0; envs], cfg.ppo.gamma, cfg.ppo.lambda);
+    ppo.update(&rollout, &mut rng);
+    let epoch_s: Vec<f64> = (0..epochs)
+        .map(|_| {
+            let t = Instant::now();
+            ppo.update(&rollout, &mut rng);
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let best = epoch_s.iter().copied().fold(f64::INFINITY, f64::min);
+    LearnerBench {
+        bench: "learner",
+        activation: cfg.policy.activation,
+        actor_hidden: cfg.policy.actor_hidden.clone(),
+        critic_hidden: cfg.policy.critic_hidden.clone(),
+        observation: layout.len,
+        samples: rollout.len(),
+        minibatches: cfg.ppo.minibatches,
+        threads: rayon::current_num_threads(),
+        epoch_s,
+        samples_per_s: rollout.len() as f64 / best,
         peak_rss_mib: peak_rss_mib(),
     }
 }

@@ -76,6 +76,69 @@ impl SensorLayout {
     }
 }
 
+/// The wheeled action: `(v, ω)` as shares of the body's limits, each in [−1, 1].
+pub const WHEELED_ACTION: usize = 2;
+/// Embodiment features: mass and the 3-D size of the base.
+pub const EMBODIMENT: usize = 4;
+
+/// The expert's observation (paper §IV-A1):
+/// o_t = [a_{t−1}, o_prio, v_ref, l_g (base frame), λ_t, o_embod (mass, length, width, height),
+/// o_scan (height scan)].
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct ExpertLayout {
+    pub last_action: Range<usize>,
+    pub proprio: Range<usize>,
+    pub v_ref: usize,
+    pub goal: Range<usize>,
+    pub time_left: usize,
+    pub embodiment: Range<usize>,
+    pub height_scan: Range<usize>,
+    pub len: usize,
+}
+
+impl ExpertLayout {
+    /// The wheeled expert's layout with a height scan of `scan_points` points.
+    pub fn wheeled(scan_points: usize) -> Self {
+        let last_action = 0..WHEELED_ACTION;
+        let proprio = last_action.end..last_action.end + WHEELED_PROPRIO;
+        let v_ref = proprio.end;
+        let goal = v_ref + 1..v_ref + 3;
+        let time_left = goal.end;
+        let embodiment = time_left + 1..time_left + 1 + EMBODIMENT;
+        let height_scan = embodiment.end..embodiment.end + scan_points;
+        let len = height_scan.end;
+        ExpertLayout {
+            last_action,
+            proprio,
+            v_ref,
+            goal,
+            time_left,
+            embodiment,
+            height_scan,
+            len,
+        }
+    }
+
+    /// Writes one expert row from a sensor row, the policy's last action and the body's
+    /// `[mass, length, width, height]`.
+    pub fn fill(
+        &self,
+        sensors: &SensorLayout,
+        row: &[f32],
+        last_action: [f32; 2],
+        body: [f32; EMBODIMENT],
+        out: &mut [f32],
+    ) {
+        out[self.last_action.clone()].copy_from_slice(&last_action);
+        out[self.proprio.clone()].copy_from_slice(&row[sensors.proprio.clone()]);
+        out[self.v_ref] = row[sensors.v_ref];
+        out[self.goal.clone()].copy_from_slice(&row[sensors.goal.clone()]);
+        out[self.time_left] = row[sensors.time_left];
+        out[self.embodiment.clone()].copy_from_slice(&body);
+        out[self.height_scan.clone()].copy_from_slice(&row[sensors.height_scan.clone()]);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -89,6 +152,23 @@ mod tests {
         assert_eq!(l.rays, 6..134);
         assert_eq!(l.height_scan, 134..321);
         assert_eq!(l.len, 321);
+    }
+
+    #[test]
+    fn expert_layout_takes_each_field_from_its_place() {
+        let l = ExpertLayout::wheeled(3);
+        assert_eq!(l.len, 2 + 2 + 1 + 2 + 1 + 4 + 3);
+        let s = SensorLayout::wheeled(3);
+        let row: Vec<f32> = (0..s.len).map(|i| i as f32).collect();
+        let mut out = vec![0.0; l.len];
+        l.fill(&s, &row, [0.5, -0.5], [10.0, 0.4, 0.3, 0.2], &mut out);
+        assert_eq!(&out[l.last_action.clone()], &[0.5, -0.5]);
+        assert_eq!(&out[l.proprio.clone()], &[0.0, 1.0]);
+        assert_eq!(out[l.v_ref], 4.0);
+        assert_eq!(&out[l.goal.clone()], &[2.0, 3.0]);
+        assert_eq!(out[l.time_left], 5.0);
+        assert_eq!(&out[l.embodiment.clone()], &[10.0, 0.4, 0.3, 0.2]);
+        assert_eq!(&out[l.height_scan.clone()], &[134.0, 135.0, 136.0]);
     }
 
     #[test]

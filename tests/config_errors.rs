@@ -91,7 +91,7 @@ fn a_reversed_range() {
 
 #[test]
 fn a_value_of_the_wrong_type() {
-    let text = shipped().replace("episode_s = 24.0", "episode_s = \"long\"");
+    let text = shipped().replace("episode_s = 30.0", "episode_s = \"long\"");
     assert_one_line("type.toml", Some(&text), &["episode_s", "line"]);
 }
 

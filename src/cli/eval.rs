@@ -7,7 +7,7 @@ use xnav::config::DwaConfig;
 use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
 use xnav::env::RaySource;
 use xnav::eval::{evaluate, table, CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
-use xnav::policy::{Dwa, Policy};
+use xnav::policy::{Dwa, Expert, Policy};
 use xnav::Error;
 
 #[derive(clap::Args)]
@@ -23,7 +23,9 @@ pub struct Args {
     /// The URDF robot's limits and camera mount (the schema of assets/robots/*.toml).
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
-    /// `dwa`, the classical baseline, or a checkpoint file.
+    /// `dwa`, the classical baseline, or an expert checkpoint (`NAME.safetensors` beside its
+    /// `NAME.json`, e.g. assets/policies/wheel_expert.safetensors). An expert reads the height
+    /// scan and its body's parameters, so it casts no rays.
     #[arg(long, default_value = "dwa")]
     policy: String,
     /// DWA weights and sampling (default: the shipped configs/dwa.toml).
@@ -81,12 +83,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut policy: Box<dyn Policy> = match args.policy.as_str() {
         "dwa" => Box::new(Dwa::new(dwa_cfg.clone())),
         path => {
-            let message = if std::path::Path::new(path).exists() {
-                "not a checkpoint this build can load: learned policies arrive with `xnav train-expert`; use `--policy dwa`".to_string()
-            } else {
-                "no such checkpoint; policies: dwa, or a checkpoint file".to_string()
-            };
-            return Err(Error::config(path, message).into());
+            let expert = Expert::load(std::path::Path::new(path))?;
+            let scan = cfg.sensors.height_scan.grid();
+            if expert.scan_points() != scan.0 * scan.1 {
+                return Err(Error::config(
+                    path,
+                    format!(
+                        "it reads a height scan of {} points; this configuration's has {}",
+                        expert.scan_points(),
+                        scan.0 * scan.1
+                    ),
+                )
+                .into());
+            }
+            Box::new(expert)
         }
     };
     let protocol = Protocol {
@@ -97,6 +107,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         camera: args.camera,
     };
     let rays = match args.rays {
+        _ if !policy.reads_rays() => RaySource::Off,
         Rays::Camera => RaySource::Camera,
         Rays::Fast => RaySource::Fast,
     };
@@ -119,7 +130,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let doc = json!({
             "settings": {
                 "protocol": protocol,
-                "rays": match rays { RaySource::Camera => "camera", RaySource::Fast => "fast" },
+                "rays": match rays { RaySource::Camera => "camera", RaySource::Fast => "fast", RaySource::Off => "none" },
                 "policy": args.policy,
                 "dwa": dwa_cfg,
                 "config": cfg,

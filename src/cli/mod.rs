@@ -6,6 +6,7 @@ mod bench;
 mod eval;
 mod preview;
 mod robots;
+mod train;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -27,11 +28,13 @@ struct Cli {
 enum Command {
     /// Draw the world from above: subfields of several levels, bodies, rays and height scan.
     Preview(preview::Args),
+    /// Train a PPO expert with privileged observations (height scan, body parameters).
+    TrainExpert(train::Args),
     /// Evaluate a policy on robots with the paper's protocol: SR and SPL, table, JSON, plot.
     Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
-    /// Measure throughput (env-steps per second of the simulator).
+    /// Measure throughput: env-steps per second of the simulator, samples per second of PPO.
     #[command(subcommand)]
     Bench(bench::Bench),
 }
@@ -52,6 +55,7 @@ pub fn main() -> ExitCode {
         Command::Bench(b) => bench::run(b),
         Command::Robots => robots::run(),
         Command::Eval(args) => eval::run(args),
+        Command::TrainExpert(args) => train::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,11 +5,13 @@
 mod check;
 mod dwa;
 mod robot;
+mod train;
 mod wheel;
 
 pub use check::Check;
 pub use dwa::DwaConfig;
 pub use robot::*;
+pub use train::*;
 pub use wheel::*;
 
 use crate::error::{Error, Result};

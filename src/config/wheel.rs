@@ -1,6 +1,6 @@
 //! `configs/wheel.toml`: the wheeled simulation. The shipped file documents every key.
 
-use super::{Check, Validate};
+use super::{Check, CurriculumConfig, NetConfig, PpoConfig, RewardConfig, TrainConfig, Validate};
 use serde::{Deserialize, Serialize};
 
 /// The whole wheeled configuration.
@@ -13,6 +13,11 @@ pub struct WheelConfig {
     pub sensors: SensorConfig,
     pub domain_rand: DomainRandConfig,
     pub task: TaskConfig,
+    pub reward: RewardConfig,
+    pub curriculum: CurriculumConfig,
+    pub policy: NetConfig,
+    pub ppo: PpoConfig,
+    pub train: TrainConfig,
 }
 
 /// How physics substeps are taken inside one control step.
@@ -122,6 +127,8 @@ pub struct DomainRandConfig {
     pub friction: [f32; 2],
     pub added_mass: [f32; 2],
     pub action_delay_steps: [usize; 2],
+    pub action_noise: f32,
+    pub height_scan_noise: f32,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -244,6 +251,13 @@ impl Validate for WheelConfig {
             0,
             10,
         );
+        c.within("domain_rand.action_noise", d.action_noise, 0.0, 1.0);
+        c.within(
+            "domain_rand.height_scan_noise",
+            d.height_scan_noise,
+            0.0,
+            1.0,
+        );
 
         let g = &self.task;
         c.range("task.goal_distance", g.goal_distance, 0.5, 50.0);
@@ -254,5 +268,10 @@ impl Validate for WheelConfig {
             g.goal_distance[0] < t.subfield_size,
             "the shortest goal distance must fit inside a subfield",
         );
+        self.reward.check(c);
+        self.curriculum.check(c);
+        self.policy.check(c);
+        self.ppo.check(c);
+        self.train.check(c);
     }
 }

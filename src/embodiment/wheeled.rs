@@ -105,6 +105,11 @@ impl WheeledBody {
         )
     }
 
+    /// o_embod of the expert's observation: mass and the base's length, width and height.
+    pub fn features(&self) -> [f32; 4] {
+        [self.mass, self.length, self.width, self.height]
+    }
+
     /// Radius of the smallest vertical cylinder around the base, m.
     pub fn radius(&self) -> f32 {
         match self.shape {

@@ -22,6 +22,8 @@ pub enum RaySource {
     Fast,
     /// The depth camera, raycast in rapier and converted by §IV-B1 (evaluation).
     Camera,
+    /// None: the rows' ray fields stay zero (for the privileged expert, which does not read them).
+    Off,
 }
 
 /// What one env's last control step did.
@@ -35,6 +37,12 @@ pub struct StepInfo {
     pub success: bool,
     /// At an episode's end: its final distance to the goal, m.
     pub final_distance: f32,
+    /// The level of the subfield the step was taken on.
+    pub level: usize,
+    /// Training only: the step's reward.
+    pub reward: f32,
+    /// Training only, at an episode's end: its goal reward as a share of the maximum.
+    pub goal_share: f32,
 }
 
 /// One evaluation trial: a body with its camera on a subfield, and the episode it runs.
@@ -56,6 +64,7 @@ impl Context {
         terrain: Arc<TerrainGrid>,
         rays: RaySource,
         auto_reset: bool,
+        training: bool,
     ) -> Self {
         let scan = HeightScan::new(&cfg.sensors.height_scan);
         Context {
@@ -66,6 +75,8 @@ impl Context {
             rays,
             max_steps: cfg.episode_steps(),
             auto_reset,
+            training,
+            explore: true,
         }
     }
 }
@@ -93,7 +104,33 @@ impl VecEnv {
     /// envs are spread evenly over the subfields of levels `0..=initial_level_max`, neighbours
     /// sharing a subfield, so that the threads' caches hold the rasters they read.
     pub fn with_terrain(cfg: &WheelConfig, terrain: Arc<TerrainGrid>, rays: RaySource) -> Self {
-        let ctx = Context::new(cfg, terrain, rays, true);
+        Self::spread(Context::new(cfg, terrain, rays, true, false))
+    }
+
+    /// Training envs on a freshly generated terrain: as `new`, and each step also computes its
+    /// reward; at an episode's end the curriculum picks the next level and the env draws a new
+    /// random body. No rays are cast: the expert reads the height scan. The first episodes
+    /// start part-way through their time (as legged_gym randomises `episode_length_buf`), so
+    /// that the envs' episodes do not all end in the same iteration.
+    pub fn training(cfg: &WheelConfig) -> Self {
+        let terrain = Arc::new(TerrainGrid::generate(
+            &cfg.terrain,
+            cfg.sensors.ground_threshold,
+        ));
+        let mut env = Self::spread(Context::new(cfg, terrain, RaySource::Off, true, true));
+        let ctx = &env.ctx;
+        env.slots
+            .par_iter_mut()
+            .zip(env.obs.par_chunks_mut(ctx.layout.len))
+            .for_each(|(slot, row)| {
+                slot.start_part_way(ctx);
+                slot.observe(ctx, row);
+            });
+        env
+    }
+
+    fn spread(ctx: Context) -> Self {
+        let cfg = &ctx.cfg;
         let n = cfg.env.num_envs;
         let levels = (cfg.terrain.initial_level_max + 1).min(ctx.terrain.rows);
         let cols = ctx.terrain.cols;
@@ -119,7 +156,7 @@ impl VecEnv {
         trials: &[Trial],
         rays: RaySource,
     ) -> Self {
-        let ctx = Context::new(cfg, terrain, rays, false);
+        let ctx = Context::new(cfg, terrain, rays, false, false);
         let slots: Vec<Slot> = trials
             .par_iter()
             .map(|t| {
@@ -184,6 +221,20 @@ impl VecEnv {
                 *info = slot.step(ctx, (a[0], a[1]));
                 slot.observe(ctx, row);
             });
+    }
+
+    /// Switches the exploration bias of the training reward on or off.
+    pub fn set_exploration(&mut self, on: bool) {
+        self.ctx.explore = on;
+    }
+
+    /// Moves env `i` to `level` (a random column) with a fresh body and a new episode, as the
+    /// curriculum would; for resuming a run at its saved levels.
+    pub fn place_on_level(&mut self, i: usize, level: usize) {
+        let ctx = &self.ctx;
+        let n = ctx.layout.len;
+        self.slots[i].move_to_level(ctx, level.min(ctx.terrain.rows - 1));
+        self.slots[i].observe(ctx, &mut self.obs[i * n..(i + 1) * n]);
     }
 
     pub fn num_envs(&self) -> usize {

@@ -8,6 +8,8 @@ use crate::physics::WheeledSim;
 use crate::sensors::{
     fast_rays, wheeled_proprio, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan,
 };
+use crate::task::curriculum::next_level;
+use crate::task::reward::{StepState, Terms};
 use crate::task::{Episode, Outcome};
 use crate::terrain::TerrainGrid;
 use rand::{Rng, SeedableRng};
@@ -27,6 +29,10 @@ pub struct Context {
     pub max_steps: u32,
     /// Envs start a new episode when one ends (training), or stop (evaluation trials).
     pub auto_reset: bool,
+    /// Training: rewards, the curriculum between levels, and a new random body per episode.
+    pub training: bool,
+    /// The exploration bias is still part of the reward.
+    pub explore: bool,
 }
 
 /// The depth camera with its projection and its image buffer.
@@ -48,6 +54,8 @@ pub struct Slot {
     /// Commands of the last `MAX_DELAY + 1` steps, newest first, and this episode's delay.
     commands: [(f32, f32); MAX_DELAY + 1],
     delay: usize,
+    /// This episode's goal reward so far, as a share of its maximum.
+    goal_share: f32,
 }
 
 impl Slot {
@@ -106,7 +114,49 @@ impl Slot {
             camera: camera_state,
             commands: [(0.0, 0.0); MAX_DELAY + 1],
             delay: 0,
+            goal_share: 0.0,
         }
+    }
+
+    /// Moves this env to `subfield` with a fresh random body of the training distribution.
+    fn respawn(&mut self, ctx: &Context, subfield: usize) {
+        let cfg = &ctx.cfg;
+        let body = WheeledBody::sample(&cfg.embodiment, &mut self.rng);
+        self.mount = CameraSpec::from_config(&cfg.sensors.camera, body.length, body.height).mount;
+        self.sim = WheeledSim::configured(&body, &cfg.env);
+        self.sim
+            .set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
+        self.subfield = subfield;
+    }
+
+    /// Moves the episode's clock to a random step in its first half.
+    pub fn start_part_way(&mut self, ctx: &Context) {
+        self.episode.step = self.rng.random_range(0..ctx.max_steps / 2);
+    }
+
+    /// A fresh body on a random column of `level`, in a new episode.
+    pub fn move_to_level(&mut self, ctx: &Context, level: usize) {
+        let subfield = ctx
+            .terrain
+            .index(level, self.rng.random_range(0..ctx.terrain.cols));
+        self.respawn(ctx, subfield);
+        self.reset(ctx);
+    }
+
+    /// The curriculum's next subfield after an episode that ended `final_distance` from its
+    /// goal: a random column of the next level.
+    fn next_subfield(&mut self, ctx: &Context, final_distance: f32, out_of_bounds: bool) -> usize {
+        let t = &ctx.terrain;
+        let level = t.subfields[self.subfield].level;
+        let level = next_level(
+            &ctx.cfg.curriculum,
+            level,
+            t.rows,
+            final_distance,
+            out_of_bounds,
+            &mut self.rng,
+        );
+        t.index(level, self.rng.random_range(0..t.cols))
     }
 
     /// A new episode: randomised dynamics and delay, a start in the start zone with a random
@@ -135,6 +185,7 @@ impl Slot {
         self.sim.place(episode.start.0, episode.start.1, yaw);
         self.episode = episode;
         self.finished = false;
+        self.goal_share = 0.0;
     }
 
     /// One control step; when the episode ends, starts the next or finishes the trial.
@@ -142,22 +193,75 @@ impl Slot {
         if self.finished {
             return StepInfo::default();
         }
+        let (max_v, max_w) = {
+            let b = self.sim.body();
+            (b.max_lin_vel, b.max_ang_vel)
+        };
+        let noise = ctx.cfg.domain_rand.action_noise;
+        let cmd = if noise > 0.0 {
+            (
+                cmd.0 + max_v * noise * self.rng.random_range(-1.0..=1.0),
+                cmd.1 + max_w * noise * self.rng.random_range(-1.0..=1.0),
+            )
+        } else {
+            cmd
+        };
+        let last = self.commands[0];
         self.commands.rotate_right(1);
         self.commands[0] = cmd;
         let collided = self.sim.step(self.commands[self.delay]);
         self.episode.step += 1;
-        let (x, y, _) = self.sim.pose();
+        let (x, y, yaw) = self.sim.pose();
         let field = &ctx.terrain.subfields[self.subfield];
         let outcome = self.episode.outcome(field, (x, y), ctx.max_steps);
         let mut info = StepInfo {
             outcome,
             collided,
+            level: field.level,
             ..StepInfo::default()
         };
+        if ctx.training {
+            let norm = |c: (f32, f32)| {
+                [
+                    (c.0 / max_v).clamp(-1.0, 1.0),
+                    (c.1 / max_w).clamp(-1.0, 1.0),
+                ]
+            };
+            let distance = self.episode.distance_to_goal((x, y));
+            let (gx, gy) = (self.episode.goal.0 - x, self.episode.goal.1 - y);
+            let to_goal = if distance > 1e-6 {
+                (gx / distance, gy / distance)
+            } else {
+                (0.0, 0.0)
+            };
+            let (vx, vy, _) = self.sim.velocity();
+            let (s, c) = yaw.sin_cos();
+            let dt = ctx.cfg.env.control_dt;
+            let state = StepState {
+                distance,
+                velocity: (c * vx - s * vy, s * vx + c * vy),
+                to_goal,
+                v_ref: self.episode.v_ref,
+                time_left_s: (ctx.max_steps - self.episode.step.min(ctx.max_steps)) as f32 * dt,
+                collided,
+                action: norm(cmd),
+                last_action: norm(last),
+                tolerance: ctx.cfg.task.goal_tolerance,
+            };
+            let terms = Terms::of(&state, &ctx.cfg.reward);
+            info.reward = terms.reward(&ctx.cfg.reward, ctx.explore, dt);
+            self.goal_share += terms.goal * dt;
+        }
         if outcome != Outcome::Running {
             info.final_distance = self.episode.distance_to_goal((x, y));
             info.success =
                 outcome == Outcome::TimeOut && info.final_distance <= ctx.cfg.task.goal_tolerance;
+            info.goal_share = self.goal_share;
+            if ctx.training {
+                let out = outcome == Outcome::OutOfBounds;
+                let next = self.next_subfield(ctx, info.final_distance, out);
+                self.respawn(ctx, next);
+            }
             if ctx.auto_reset {
                 self.reset(ctx);
             } else {
@@ -197,6 +301,7 @@ impl Slot {
         row[l.time_left] = self.episode.time_left(ctx.max_steps);
         let raster = &ctx.terrain.subfields[self.subfield].raster;
         match &mut self.camera {
+            None if ctx.rays == RaySource::Off => {}
             None => fast_rays(raster, self.ray_pose(pose), &mut row[l.rays.clone()]),
             Some(cam) => {
                 cam.camera.render(
@@ -208,7 +313,13 @@ impl Slot {
                 cam.unify.convert(&cam.depth, &mut row[l.rays.clone()]);
             }
         }
-        ctx.scan
-            .measure(raster, pose, &mut row[l.height_scan.clone()]);
+        let scan = &mut row[l.height_scan.clone()];
+        ctx.scan.measure(raster, pose, scan);
+        let noise = ctx.cfg.domain_rand.height_scan_noise;
+        if noise > 0.0 {
+            for h in scan {
+                *h += noise * self.rng.random_range(-1.0..=1.0);
+            }
+        }
     }
 }

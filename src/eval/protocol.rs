@@ -48,7 +48,8 @@ pub struct Protocol {
 
 impl Protocol {
     /// The simulation configuration trials run under: episodes of `max_steps`, nominal
-    /// dynamics (friction 1, no added mass, no delay); sensor noise stays as configured.
+    /// dynamics (friction 1, no added mass, no delay, no action noise); sensor noise stays as
+    /// configured.
     pub fn sim_config(&self, cfg: &WheelConfig) -> WheelConfig {
         let mut c = cfg.clone();
         c.env.episode_s = self.max_steps as f32 * c.env.control_dt;
@@ -56,6 +57,7 @@ impl Protocol {
         c.domain_rand.friction = [1.0, 1.0];
         c.domain_rand.added_mass = [0.0, 0.0];
         c.domain_rand.action_delay_steps = [0, 0];
+        c.domain_rand.action_noise = 0.0;
         c
     }
 

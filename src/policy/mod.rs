@@ -1,10 +1,12 @@
-//! The one `Policy` trait through which the evaluator (and later the trainers) drive a batch of
-//! envs, and its kinds: for now the classical DWA baseline.
+//! The one `Policy` trait through which the evaluator drives a batch of envs, and its kinds:
+//! the classical DWA baseline and the PPO expert.
 
 mod costmap;
 mod dwa;
+pub mod expert;
 
 pub use dwa::Dwa;
+pub use expert::Expert;
 
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
@@ -21,6 +23,10 @@ pub struct Embodiment {
 pub trait Policy: Send {
     /// How reports name it.
     fn name(&self) -> String;
+    /// Whether it reads the rays (if not, the envs need not cast them).
+    fn reads_rays(&self) -> bool {
+        true
+    }
     /// Forgets all state: a new batch of envs with these robots, stepped every `control_dt`.
     fn reset(&mut self, robots: &[Embodiment], control_dt: f32);
     /// Writes the commands for every env whose `live` flag is set; `obs` holds one row per env

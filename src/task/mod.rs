@@ -1,4 +1,8 @@
-//! The navigation task: an episode's goal and reference speed, and when it ends.
+//! The navigation task: an episode's goal and reference speed, when it ends, its reward and
+//! the curriculum between levels.
+
+pub mod curriculum;
+pub mod reward;
 
 use crate::config::TaskConfig;
 use crate::embodiment::uniform;

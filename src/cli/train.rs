@@ -1,0 +1,57 @@
+//! `xnav train-expert --config configs/wheel.toml [--out runs/NAME] [--iterations N]
+//! [--num-envs N] [--seed S] [--resume CKPT]`
+
+use super::{wheel_config, ConfigArg};
+use std::path::PathBuf;
+use xnav::rl::{train, RunOptions};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Run folder: metrics.csv, checkpoints/, learning_curve.png, config.json.
+    #[arg(long, value_name = "DIR", default_value = "runs/wheel_expert")]
+    out: PathBuf,
+    /// PPO iterations in all (default: train.iterations); a resumed run counts those before it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    iterations: Option<u32>,
+    /// Parallel envs (default: env.num_envs).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    num_envs: Option<u32>,
+    /// Seed of the envs' streams, the initialisation and the action noise (default: the config's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Continue from a checkpoint (`checkpoints/iter_N.safetensors` or `latest.safetensors`).
+    #[arg(long, value_name = "CKPT")]
+    resume: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut cfg = wheel_config(args.config.config.as_deref())?;
+    if let Some(n) = args.num_envs {
+        cfg.env.num_envs = n as usize;
+    }
+    if let Some(s) = args.seed {
+        cfg.env.seed = s;
+        cfg.train.seed = s;
+    }
+    let opts = RunOptions {
+        out: args.out.clone(),
+        iterations: args.iterations.map_or(cfg.train.iterations, |n| n as usize),
+        resume: args.resume,
+        progress: true,
+    };
+    let s = train(&cfg, &opts)?;
+    println!(
+        "{} after {} iterations ({} env steps) in {:.0} s: success {:.1}%, mean level {:.2}; checkpoint {}",
+        if s.interrupted { "stopped" } else { "done" },
+        s.last.iteration,
+        s.last.env_steps,
+        s.wall_s,
+        100.0 * s.last.success,
+        s.last.level,
+        s.checkpoint.display()
+    );
+    println!("wrote {}", args.out.join("learning_curve.png").display());
+    Ok(())
+}

@@ -1,0 +1,153 @@
+//! The expert's training sections of `configs/wheel.toml`: reward weights, curriculum, the
+//! networks, PPO and the run. Defaults and their sources are cited in the shipped file.
+
+use super::Check;
+use serde::{Deserialize, Serialize};
+
+/// r = r_task · exp(c_reg · r_reg) (paper §IV-A4); every weight multiplies one named term of
+/// `task::reward`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardConfig {
+    pub goal: f32,
+    pub goal_window_s: f32,
+    pub exploration: f32,
+    pub exploration_until: f32,
+    pub stall: f32,
+    pub tracking: f32,
+    pub collision: f32,
+    pub smoothness: f32,
+    pub c_reg: f32,
+}
+
+/// Promotion and demotion between levels (paper §IV-A5).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurriculumConfig {
+    pub sigma_close: f32,
+    pub sigma_far: f32,
+}
+
+/// The networks' activation.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ActivationKind {
+    Relu,
+    Elu,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetConfig {
+    pub actor_hidden: Vec<usize>,
+    pub critic_hidden: Vec<usize>,
+    pub activation: ActivationKind,
+    pub init_std: f32,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PpoConfig {
+    pub steps_per_env: usize,
+    pub epochs: usize,
+    pub minibatches: usize,
+    pub gamma: f32,
+    pub lambda: f32,
+    pub clip: f32,
+    pub value_coef: f32,
+    pub entropy_coef: f32,
+    pub learning_rate: f64,
+    pub desired_kl: f64,
+    pub lr_bounds: [f64; 2],
+    pub max_grad_norm: f32,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainConfig {
+    pub iterations: usize,
+    pub checkpoint_every: usize,
+    pub seed: u64,
+}
+
+impl RewardConfig {
+    pub fn check(&self, c: &mut Check) {
+        for (key, w) in [
+            ("reward.goal", self.goal),
+            ("reward.exploration", self.exploration),
+            ("reward.stall", self.stall),
+            ("reward.tracking", self.tracking),
+            ("reward.collision", self.collision),
+            ("reward.smoothness", self.smoothness),
+        ] {
+            c.within(key, w, 0.0, 1000.0);
+        }
+        c.within("reward.goal_window_s", self.goal_window_s, 0.02, 60.0);
+        c.within("reward.exploration_until", self.exploration_until, 0.0, 1.0);
+        c.within("reward.c_reg", self.c_reg, 0.0, 1000.0);
+    }
+}
+
+impl CurriculumConfig {
+    pub fn check(&self, c: &mut Check) {
+        c.within("curriculum.sigma_close", self.sigma_close, 0.05, 10.0);
+        c.within("curriculum.sigma_far", self.sigma_far, 0.05, 50.0);
+        c.holds(
+            "curriculum.sigma_far",
+            self.sigma_far >= self.sigma_close,
+            "must be at least curriculum.sigma_close",
+        );
+    }
+}
+
+impl NetConfig {
+    pub fn check(&self, c: &mut Check) {
+        for (key, sizes) in [
+            ("policy.actor_hidden", &self.actor_hidden),
+            ("policy.critic_hidden", &self.critic_hidden),
+        ] {
+            c.holds(
+                key,
+                !sizes.is_empty()
+                    && sizes.len() <= 8
+                    && sizes.iter().all(|&s| (1..=4096).contains(&s)),
+                "expected 1 to 8 layer widths, each 1..=4096",
+            );
+        }
+        c.within("policy.init_std", self.init_std, 0.01, 10.0);
+    }
+}
+
+impl PpoConfig {
+    pub fn check(&self, c: &mut Check) {
+        c.within("ppo.steps_per_env", self.steps_per_env, 1, 4096);
+        c.within("ppo.epochs", self.epochs, 1, 100);
+        c.within("ppo.minibatches", self.minibatches, 1, 1024);
+        c.within("ppo.gamma", self.gamma, 0.0, 1.0);
+        c.within("ppo.lambda", self.lambda, 0.0, 1.0);
+        c.within("ppo.clip", self.clip, 0.01, 1.0);
+        c.within("ppo.value_coef", self.value_coef, 0.0, 100.0);
+        c.within("ppo.entropy_coef", self.entropy_coef, 0.0, 1.0);
+        c.within("ppo.desired_kl", self.desired_kl, 0.0, 1.0);
+        c.range("ppo.lr_bounds", self.lr_bounds, 1e-8, 1.0);
+        c.within(
+            "ppo.learning_rate",
+            self.learning_rate,
+            self.lr_bounds[0],
+            self.lr_bounds[1],
+        );
+        c.within("ppo.max_grad_norm", self.max_grad_norm, 0.0, 1e6);
+    }
+}
+
+impl TrainConfig {
+    pub fn check(&self, c: &mut Check) {
+        c.within("train.iterations", self.iterations, 1, 1_000_000);
+        c.within(
+            "train.checkpoint_every",
+            self.checkpoint_every,
+            1,
+            1_000_000,
+        );
+    }
+}

@@ -1,0 +1,71 @@
+//! The PPO actor-critic (rsl_rl's `ActorCritic`): an actor MLP giving the mean of a diagonal
+//! Gaussian whose log standard deviation is a learned, state-independent parameter, and a
+//! critic MLP giving the state value.
+
+use super::Mlp;
+use crate::config::NetConfig;
+use burn::module::{Module, Param};
+use burn::tensor::{Device, Tensor};
+
+/// ½·ln(2π).
+const HALF_LN_2PI: f32 = 0.918_938_5;
+
+#[derive(Module, Debug)]
+pub struct ActorCritic {
+    actor: Mlp,
+    critic: Mlp,
+    log_std: Param<Tensor<1>>,
+}
+
+/// The policy's distribution over a batch: means `[n, a]` and log standard deviations `[1, a]`.
+pub struct Gaussian {
+    pub mean: Tensor<2>,
+    pub log_std: Tensor<2>,
+}
+
+impl ActorCritic {
+    pub fn new(observations: usize, actions: usize, cfg: &NetConfig, device: &Device) -> Self {
+        ActorCritic {
+            actor: Mlp::new(
+                observations,
+                &cfg.actor_hidden,
+                actions,
+                cfg.activation,
+                device,
+            ),
+            critic: Mlp::new(observations, &cfg.critic_hidden, 1, cfg.activation, device),
+            log_std: Param::from_tensor(Tensor::full([actions], cfg.init_std.ln(), device)),
+        }
+    }
+
+    /// π(·|o) for a batch of normalised observations `[n, obs]`.
+    pub fn policy(&self, obs: Tensor<2>) -> Gaussian {
+        Gaussian {
+            mean: self.actor.forward(obs),
+            log_std: self.log_std.val().unsqueeze::<2>(),
+        }
+    }
+
+    /// V(o), `[n, 1]`.
+    pub fn value(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.critic.forward(obs)
+    }
+
+    /// The current standard deviations.
+    pub fn std(&self) -> Vec<f32> {
+        super::values(self.log_std.val().exp())
+    }
+}
+
+impl Gaussian {
+    /// log π(a|o) summed over the action's components, `[n, 1]`.
+    pub fn log_prob(&self, actions: Tensor<2>) -> Tensor<2> {
+        let z = (actions - self.mean.clone()) / self.log_std.clone().exp();
+        (z.powi_scalar(2) * (-0.5) - self.log_std.clone() - HALF_LN_2PI).sum_dim(1)
+    }
+
+    /// Entropy Σ (log σ + ½(1 + ln 2π)), the same for every row, `[1, 1]`.
+    pub fn entropy(&self) -> Tensor<2> {
+        (self.log_std.clone() + 0.5 + HALF_LN_2PI).sum_dim(1)
+    }
+}

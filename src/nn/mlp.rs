@@ -1,0 +1,51 @@
+//! A multilayer perceptron: linear layers with an activation between them, none after the last.
+
+use crate::config::ActivationKind;
+use burn::module::Module;
+use burn::nn::activation::{Activation, ActivationConfig};
+use burn::nn::{EluConfig, Linear, LinearConfig};
+use burn::tensor::{Device, Tensor};
+
+#[derive(Module, Debug)]
+pub struct Mlp {
+    layers: Vec<Linear>,
+    activation: Activation,
+}
+
+impl Mlp {
+    /// `input → hidden[0] → … → output`, PyTorch's default initialisation (burn's
+    /// `KaimingUniform` with gain 1/√3), as rsl_rl uses.
+    pub fn new(
+        input: usize,
+        hidden: &[usize],
+        output: usize,
+        activation: ActivationKind,
+        device: &Device,
+    ) -> Self {
+        let widths: Vec<usize> = std::iter::once(input)
+            .chain(hidden.iter().copied())
+            .chain(std::iter::once(output))
+            .collect();
+        let layers = widths
+            .windows(2)
+            .map(|w| LinearConfig::new(w[0], w[1]).init(device))
+            .collect();
+        let activation = match activation {
+            ActivationKind::Relu => ActivationConfig::Relu,
+            ActivationKind::Elu => EluConfig::new().into(),
+        }
+        .init(device);
+        Mlp { layers, activation }
+    }
+
+    pub fn forward(&self, mut x: Tensor<2>) -> Tensor<2> {
+        let last = self.layers.len() - 1;
+        for (i, layer) in self.layers.iter().enumerate() {
+            x = layer.forward(x);
+            if i < last {
+                x = self.activation.forward(x);
+            }
+        }
+        x
+    }
+}

@@ -1,0 +1,40 @@
+//! burn modules: the MLP and the PPO actor-critic built from it. The device is chosen here
+//! and nowhere else: the flex CPU backend by default, a GPU one with the `wgpu` or `cuda`
+//! cargo feature.
+
+mod actor_critic;
+mod mlp;
+mod normalizer;
+
+pub use actor_critic::{ActorCritic, Gaussian};
+pub use mlp::Mlp;
+pub use normalizer::Normalizer;
+
+use burn::tensor::{Device, Tensor, TensorData};
+
+/// The device every network lives on, without autodiff (rollouts, evaluation).
+pub fn device() -> Device {
+    #[cfg(feature = "cuda")]
+    return Device::cuda(0);
+    #[cfg(all(feature = "wgpu", not(feature = "cuda")))]
+    return Device::wgpu(0);
+    #[cfg(not(any(feature = "wgpu", feature = "cuda")))]
+    Device::flex()
+}
+
+/// The same device with autodiff (learning).
+pub fn train_device() -> Device {
+    device().autodiff()
+}
+
+/// A `rows × cols` tensor from row-major values.
+pub fn matrix(values: Vec<f32>, rows: usize, cols: usize, device: &Device) -> Tensor<2> {
+    Tensor::from_data(TensorData::new(values, [rows, cols]), device)
+}
+
+/// A tensor's values, row-major.
+pub fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data()
+        .try_into_vec::<f32>()
+        .expect("float tensors hold f32")
+}

@@ -1,0 +1,150 @@
+//! The PPO expert as a policy: it reads privileged observations (the height scan and the body's
+//! parameters) that exist only in simulation, and drives with the mean of its Gaussian.
+
+use super::{Embodiment, Policy};
+use crate::config::WheelConfig;
+use crate::error::{Error, Result};
+use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
+use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
+use crate::run::checkpoint::{load_json, load_weights};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The format tag of an expert checkpoint's metadata.
+pub const FORMAT: &str = "xnav-wheeled-expert/1";
+
+/// What sits beside an expert's weights (`NAME.json` beside `NAME.safetensors`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ExpertMeta {
+    pub format: String,
+    /// The configuration it was trained with.
+    pub config: WheelConfig,
+    pub layout: ExpertLayout,
+    pub normalizer: Normalizer,
+    /// PPO iterations behind these weights.
+    pub iteration: usize,
+    pub commit: String,
+    /// The last iteration's row of `metrics.csv`.
+    pub metrics: serde_json::Value,
+}
+
+/// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`.
+pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32)) -> (f32, f32) {
+    (a[0].clamp(-1.0, 1.0) * max_v, a[1].clamp(-1.0, 1.0) * max_w)
+}
+
+/// A trained expert driving a batch of envs.
+pub struct Expert {
+    model: ActorCritic,
+    pub meta: ExpertMeta,
+    name: String,
+    robots: Vec<([f32; 4], (f32, f32))>,
+    last: Vec<[f32; 2]>,
+    rows: Vec<f32>,
+}
+
+impl Expert {
+    /// Loads `NAME.safetensors` and its `NAME.json`.
+    pub fn load(path: &Path) -> Result<Self> {
+        if !path.exists() {
+            return Err(Error::config(
+                path,
+                "no such checkpoint; policies: dwa, or an expert's .safetensors file",
+            ));
+        }
+        let meta_path = path.with_extension("json");
+        if !meta_path.exists() {
+            return Err(Error::config(
+                path,
+                format!("its metadata {} is missing", meta_path.display()),
+            ));
+        }
+        let meta: ExpertMeta = load_json(&meta_path)?;
+        if meta.format != FORMAT {
+            return Err(Error::config(
+                &meta_path,
+                format!("format `{}` is not `{FORMAT}`", meta.format),
+            ));
+        }
+        let model = ActorCritic::new(
+            meta.layout.len,
+            WHEELED_ACTION,
+            &meta.config.policy,
+            &device(),
+        );
+        let model = load_weights(model, path)?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "expert".into());
+        Ok(Expert::new(model, meta, name))
+    }
+
+    pub fn new(model: ActorCritic, meta: ExpertMeta, name: String) -> Self {
+        Expert {
+            model,
+            meta,
+            name,
+            robots: Vec::new(),
+            last: Vec::new(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Height-scan points the expert expects.
+    pub fn scan_points(&self) -> usize {
+        self.meta.layout.height_scan.len()
+    }
+
+    /// Mean actions `[n, 2]` for normalised expert rows.
+    pub fn mean_actions(&self, rows: Vec<f32>, n: usize) -> Vec<f32> {
+        let obs = matrix(rows, n, self.meta.layout.len, &device());
+        values(self.model.policy(obs).mean)
+    }
+}
+
+impl Policy for Expert {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn reads_rays(&self) -> bool {
+        false
+    }
+
+    fn reset(&mut self, robots: &[Embodiment], _control_dt: f32) {
+        self.robots = robots
+            .iter()
+            .map(|r| (r.body.features(), (r.body.max_lin_vel, r.body.max_ang_vel)))
+            .collect();
+        self.last = vec![[0.0; 2]; robots.len()];
+    }
+
+    fn act(&mut self, layout: &SensorLayout, obs: &[f32], live: &[bool], actions: &mut [f32]) {
+        let l = &self.meta.layout;
+        let live_rows: Vec<usize> = (0..live.len()).filter(|&i| live[i]).collect();
+        if live_rows.is_empty() {
+            return;
+        }
+        self.rows.clear();
+        self.rows.resize(live_rows.len() * l.len, 0.0);
+        for (k, &i) in live_rows.iter().enumerate() {
+            let row = &obs[i * layout.len..(i + 1) * layout.len];
+            let out = &mut self.rows[k * l.len..(k + 1) * l.len];
+            l.fill(layout, row, self.last[i], self.robots[i].0, out);
+        }
+        self.meta.normalizer.apply(&mut self.rows);
+        let rows = std::mem::take(&mut self.rows);
+        let means = self.mean_actions(rows, live_rows.len());
+        for (k, &i) in live_rows.iter().enumerate() {
+            let a = [
+                means[2 * k].clamp(-1.0, 1.0),
+                means[2 * k + 1].clamp(-1.0, 1.0),
+            ];
+            self.last[i] = a;
+            let (v, w) = command(a, self.robots[i].1);
+            actions[2 * i] = v;
+            actions[2 * i + 1] = w;
+        }
+    }
+}
