@@ -1,12 +1,14 @@
-//! `xnav eval --robot jackal,dingo --policy dwa [--trials N] [--json FILE] [--plot FILE.png]`
+//! `xnav eval --robot jackal,dingo --policy wheel-expert,dwa [--trials N] [--json FILE]
+//! [--plot FILE.png]`
 
 use super::{wheel_config, ConfigArg};
 use serde_json::json;
 use std::path::PathBuf;
-use xnav::config::DwaConfig;
+use xnav::config::{DwaConfig, WheelConfig};
 use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
 use xnav::env::RaySource;
 use xnav::eval::{evaluate, table, CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
+use xnav::policy::expert::SHIPPED;
 use xnav::policy::{Dwa, Expert, Policy};
 use xnav::Error;
 
@@ -23,11 +25,12 @@ pub struct Args {
     /// The URDF robot's limits and camera mount (the schema of assets/robots/*.toml).
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
-    /// `dwa`, the classical baseline, or an expert checkpoint (`NAME.safetensors` beside its
-    /// `NAME.json`, e.g. assets/policies/wheel_expert.safetensors). An expert reads the height
-    /// scan and its body's parameters, so it casts no rays.
-    #[arg(long, default_value = "dwa")]
-    policy: String,
+    /// Policies, comma-separated: `wheel-expert` (the shipped PPO expert, compiled in), `dwa`
+    /// (the classical baseline), or an expert checkpoint (`NAME.safetensors` beside its
+    /// `NAME.json`). An expert reads the height scan and its body's parameters (privileged,
+    /// simulation only), so it casts no rays.
+    #[arg(long, value_delimiter = ',', default_value = "wheel-expert")]
+    policy: Vec<String>,
     /// DWA weights and sampling (default: the shipped configs/dwa.toml).
     #[arg(long, value_name = "TOML")]
     dwa_config: Option<PathBuf>,
@@ -80,25 +83,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(p) => xnav::config::load(p)?,
         None => DwaConfig::shipped(),
     };
-    let mut policy: Box<dyn Policy> = match args.policy.as_str() {
-        "dwa" => Box::new(Dwa::new(dwa_cfg.clone())),
-        path => {
-            let expert = Expert::load(std::path::Path::new(path))?;
-            let scan = cfg.sensors.height_scan.grid();
-            if expert.scan_points() != scan.0 * scan.1 {
-                return Err(Error::config(
-                    path,
-                    format!(
-                        "it reads a height scan of {} points; this configuration's has {}",
-                        expert.scan_points(),
-                        scan.0 * scan.1
-                    ),
-                )
-                .into());
-            }
-            Box::new(expert)
-        }
-    };
     let protocol = Protocol {
         trials: args.trials as usize,
         layouts: LAYOUTS,
@@ -106,19 +90,34 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         seed: args.seed,
         camera: args.camera,
     };
-    let rays = match args.rays {
-        _ if !policy.reads_rays() => RaySource::Off,
-        Rays::Camera => RaySource::Camera,
-        Rays::Fast => RaySource::Fast,
-    };
-    let summaries = evaluate(
-        &cfg,
-        &protocol,
-        &robots,
-        policy.as_mut(),
-        rays,
-        args.plot.as_deref(),
-    )?;
+    let mut policies = args
+        .policy
+        .iter()
+        .map(|name| load_policy(name, &cfg, &dwa_cfg))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let mut summaries = Vec::new();
+    let mut rays_used = Vec::new();
+    for (k, policy) in policies.iter_mut().enumerate() {
+        let rays = match args.rays {
+            _ if !policy.reads_rays() => RaySource::Off,
+            Rays::Camera => RaySource::Camera,
+            Rays::Fast => RaySource::Fast,
+        };
+        rays_used.push(match rays {
+            RaySource::Camera => "camera",
+            RaySource::Fast => "fast",
+            RaySource::Off => "none",
+        });
+        let plot = if k == 0 { args.plot.as_deref() } else { None };
+        summaries.extend(evaluate(
+            &cfg,
+            &protocol,
+            &robots,
+            policy.as_mut(),
+            rays,
+            plot,
+        )?);
+    }
     print!("{}", table(&summaries));
     for s in &summaries {
         println!(
@@ -130,7 +129,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let doc = json!({
             "settings": {
                 "protocol": protocol,
-                "rays": match rays { RaySource::Camera => "camera", RaySource::Fast => "fast", RaySource::Off => "none" },
+                "rays": rays_used,
                 "policy": args.policy,
                 "dwa": dwa_cfg,
                 "config": cfg,
@@ -149,4 +148,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// `dwa`, the shipped expert or an expert checkpoint, whose height scan must match `cfg`'s.
+fn load_policy(
+    name: &str,
+    cfg: &WheelConfig,
+    dwa_cfg: &DwaConfig,
+) -> anyhow::Result<Box<dyn Policy>> {
+    Ok(match name {
+        "dwa" => Box::new(Dwa::new(dwa_cfg.clone())),
+        path => {
+            let expert = if path == SHIPPED {
+                Expert::shipped()?
+            } else {
+                Expert::load(std::path::Path::new(path))?
+            };
+            let scan = cfg.sensors.height_scan.grid();
+            if expert.scan_points() != scan.0 * scan.1 {
+                return Err(Error::config(
+                    path,
+                    format!(
+                        "it reads a height scan of {} points; this configuration's has {}",
+                        expert.scan_points(),
+                        scan.0 * scan.1
+                    ),
+                )
+                .into());
+            }
+            Box::new(expert)
+        }
+    })
 }

@@ -12,14 +12,22 @@ pub use normalizer::Normalizer;
 
 use burn::tensor::{Device, Tensor, TensorData};
 
-/// The device every network lives on, without autodiff (rollouts, evaluation).
+/// The device every network lives on, without autodiff (rollouts, evaluation): flex on the CPU.
+#[cfg(not(any(feature = "wgpu", feature = "cuda")))]
 pub fn device() -> Device {
-    #[cfg(feature = "cuda")]
-    return Device::cuda(0);
-    #[cfg(all(feature = "wgpu", not(feature = "cuda")))]
-    return Device::wgpu(0);
-    #[cfg(not(any(feature = "wgpu", feature = "cuda")))]
     Device::flex()
+}
+
+/// The device every network lives on, without autodiff: the first CUDA GPU.
+#[cfg(feature = "cuda")]
+pub fn device() -> Device {
+    Device::cuda(0)
+}
+
+/// The device every network lives on, without autodiff: wgpu's default adapter.
+#[cfg(all(feature = "wgpu", not(feature = "cuda")))]
+pub fn device() -> Device {
+    Device::wgpu(burn::tensor::DeviceKind::DefaultDevice)
 }
 
 /// The same device with autodiff (learning).

@@ -13,6 +13,12 @@ use std::path::Path;
 /// The format tag of an expert checkpoint's metadata.
 pub const FORMAT: &str = "xnav-wheeled-expert/1";
 
+/// The name of the shipped wheeled expert, compiled into the binary from
+/// `assets/policies/wheel_expert.*` so that `--policy wheel-expert` works from anywhere.
+pub const SHIPPED: &str = "wheel-expert";
+const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/policies/wheel_expert.safetensors");
+const SHIPPED_META: &str = include_str!("../../assets/policies/wheel_expert.json");
+
 /// What sits beside an expert's weights (`NAME.json` beside `NAME.safetensors`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ExpertMeta {
@@ -49,7 +55,7 @@ impl Expert {
         if !path.exists() {
             return Err(Error::config(
                 path,
-                "no such checkpoint; policies: dwa, or an expert's .safetensors file",
+                "no such checkpoint; policies: wheel-expert, dwa, or an expert's .safetensors file",
             ));
         }
         let meta_path = path.with_extension("json");
@@ -60,9 +66,38 @@ impl Expert {
             ));
         }
         let meta: ExpertMeta = load_json(&meta_path)?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "expert".into());
+        Self::from_parts(meta, path, None, &meta_path, name)
+    }
+
+    /// The shipped wheeled expert (`--policy wheel-expert`).
+    pub fn shipped() -> Result<Self> {
+        let path = Path::new("assets/policies/wheel_expert.safetensors");
+        let meta_path = path.with_extension("json");
+        let meta: ExpertMeta = serde_json::from_str(SHIPPED_META)
+            .map_err(|e| Error::config(&meta_path, format!("not a checkpoint's metadata: {e}")))?;
+        Self::from_parts(
+            meta,
+            path,
+            Some(SHIPPED_WEIGHTS),
+            &meta_path,
+            SHIPPED.into(),
+        )
+    }
+
+    fn from_parts(
+        meta: ExpertMeta,
+        path: &Path,
+        bytes: Option<&[u8]>,
+        meta_path: &Path,
+        name: String,
+    ) -> Result<Self> {
         if meta.format != FORMAT {
             return Err(Error::config(
-                &meta_path,
+                meta_path,
                 format!("format `{}` is not `{FORMAT}`", meta.format),
             ));
         }
@@ -72,11 +107,7 @@ impl Expert {
             &meta.config.policy,
             &device(),
         );
-        let model = load_weights(model, path)?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "expert".into());
+        let model = load_weights(model, path, bytes)?;
         Ok(Expert::new(model, meta, name))
     }
 

@@ -8,7 +8,7 @@ use crate::nn::{train_device, ActorCritic};
 use crate::obs::WHEELED_ACTION;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{commit, draw_curve, MetricsCsv};
+use crate::run::{commit, draw_curve, machine, read_columns, MetricsCsv};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -136,10 +136,6 @@ pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, Res
 /// Runs PPO on `cfg` into `opts.out`.
 pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     let out = &opts.out;
-    std::fs::create_dir_all(out.join("checkpoints")).map_err(|e| Error::Output {
-        file: out.clone(),
-        message: format!("cannot create the run folder: {e}"),
-    })?;
     let (mut trainer, wall0) = match &opts.resume {
         Some(ckpt) => {
             let (t, s) = resume_trainer(cfg, ckpt)?;
@@ -147,6 +143,10 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
         }
         None => (Trainer::new(cfg), 0.0),
     };
+    std::fs::create_dir_all(out.join("checkpoints")).map_err(|e| Error::Output {
+        file: out.clone(),
+        message: format!("cannot create the run folder: {e}"),
+    })?;
     let first = trainer.iteration;
     save_json(cfg, &out.join("config.json"))?;
     let metrics_path = out.join("metrics.csv");
@@ -154,8 +154,13 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
+        // The first Ctrl-C finishes the iteration and checkpoints; a second one exits at once.
         // A second handler cannot be installed (tests run several trainings): ignore that.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
+        let _ = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
     }
     let bar = if opts.progress {
         ProgressBar::new(opts.iterations as u64)
@@ -210,10 +215,31 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     }
     bar.finish();
     draw_curve(&metrics_path, &CURVE, &out.join("learning_curve.png"))?;
+    let wall_s = wall0 + t0.elapsed().as_secs_f64();
+    let times = read_columns(&metrics_path, &["env_s", "learner_s"])?;
+    let (env_s, learner_s): (f64, f64) = (
+        times[0].iter().map(|&t| t as f64).sum(),
+        times[1].iter().map(|&t| t as f64).sum(),
+    );
+    let provenance = serde_json::json!({
+        "command": std::env::args().collect::<Vec<_>>().join(" "),
+        "commit": commit(),
+        "machine": machine(),
+        "threads": rayon::current_num_threads(),
+        "iterations": trainer.iteration,
+        "env_steps": trainer.env_steps,
+        "wall_s": wall_s,
+        "simulation_s": env_s,
+        "learner_s": learner_s,
+        "interrupted": interrupted,
+        "checkpoint": checkpoint,
+        "final": last,
+    });
+    save_json(&provenance, &out.join("provenance.json"))?;
     Ok(RunSummary {
         checkpoint,
         last,
-        wall_s: wall0 + t0.elapsed().as_secs_f64(),
+        wall_s,
         interrupted,
     })
 }

@@ -56,9 +56,14 @@ pub fn save_weights<M: Module>(model: &M, path: &Path) -> Result<()> {
     })
 }
 
-/// Loads weights saved by `save_weights` into `model`, which must have the same shapes.
-pub fn load_weights<M: Module>(mut model: M, path: &Path) -> Result<M> {
-    let mut store = SafetensorsStore::from_file(path).with_from_adapter(PyTorchToBurnAdapter);
+/// Loads weights saved by `save_weights` into `model`, which must have the same shapes;
+/// `bytes` holds the file's contents when it is compiled in, `path` names it in messages.
+pub fn load_weights<M: Module>(mut model: M, path: &Path, bytes: Option<&[u8]>) -> Result<M> {
+    let store = match bytes {
+        Some(b) => SafetensorsStore::from_bytes(Some(b.to_vec())),
+        None => SafetensorsStore::from_file(path),
+    };
+    let mut store = store.with_from_adapter(PyTorchToBurnAdapter);
     let applied = model
         .load_from(&mut store)
         .map_err(|e| Error::config(path, format!("cannot load the weights: {e}")))?;

@@ -6,7 +6,26 @@ mod curve;
 mod metrics;
 
 pub use curve::draw_curve;
-pub use metrics::MetricsCsv;
+pub use metrics::{read_columns, MetricsCsv};
+
+/// This machine in words: CPU model, logical cores, memory (from /proc on Linux).
+pub fn machine() -> String {
+    let read = |p: &str| std::fs::read_to_string(p).unwrap_or_default();
+    let cpuinfo = read("/proc/cpuinfo");
+    let model = cpuinfo
+        .lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map_or("unknown CPU".to_string(), |m| m.trim().to_string());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let mem_gib = read("/proc/meminfo")
+        .lines()
+        .find(|l| l.starts_with("MemTotal:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|k| k.parse::<f64>().ok())
+        .map_or(f64::NAN, |k| k / 1024.0 / 1024.0);
+    format!("{model}, {cores} logical cores, {mem_gib:.0} GiB")
+}
 
 /// The commit this binary's source is at, from `git` in the working directory, with `-dirty`
 /// when the tree has changes; `unknown` outside a checkout.

@@ -131,7 +131,8 @@ mod tests {
 
     #[test]
     fn goal_reward_pays_only_in_the_last_window_and_sums_to_its_weight() {
-        let cfg = WheelConfig::shipped().reward;
+        let mut cfg = WheelConfig::shipped().reward;
+        cfg.goal_window_s = 1.0;
         let dt = 0.02;
         let mut s = state();
         assert_eq!(goal(&s, 1.0), 0.0);
