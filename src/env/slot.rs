@@ -9,8 +9,8 @@ use crate::sensors::{
     fast_rays, wheeled_proprio, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan,
 };
 use crate::task::curriculum::next_level;
-use crate::task::reward::{StepState, Terms};
-use crate::task::{Episode, Outcome};
+use crate::task::reward::{rest_of_goal, StepState, Terms};
+use crate::task::{at_rest, Episode, Outcome, SETTLE_STEPS};
 use crate::terrain::TerrainGrid;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -56,6 +56,8 @@ pub struct Slot {
     delay: usize,
     /// This episode's goal reward so far, as a share of its maximum.
     goal_share: f32,
+    /// Control steps the body has rested at the goal (training).
+    rest: u32,
 }
 
 impl Slot {
@@ -115,6 +117,7 @@ impl Slot {
             commands: [(0.0, 0.0); MAX_DELAY + 1],
             delay: 0,
             goal_share: 0.0,
+            rest: 0,
         }
     }
 
@@ -186,6 +189,7 @@ impl Slot {
         self.episode = episode;
         self.finished = false;
         self.goal_share = 0.0;
+        self.rest = 0;
     }
 
     /// One control step; when the episode ends, starts the next or finishes the trial.
@@ -213,7 +217,7 @@ impl Slot {
         self.episode.step += 1;
         let (x, y, yaw) = self.sim.pose();
         let field = &ctx.terrain.subfields[self.subfield];
-        let outcome = self.episode.outcome(field, (x, y), ctx.max_steps);
+        let mut outcome = self.episode.outcome(field, (x, y), ctx.max_steps);
         let mut info = StepInfo {
             outcome,
             collided,
@@ -234,9 +238,19 @@ impl Slot {
             } else {
                 (0.0, 0.0)
             };
-            let (vx, vy, _) = self.sim.velocity();
+            let (vx, vy, wz) = self.sim.velocity();
             let (s, c) = yaw.sin_cos();
             let dt = ctx.cfg.env.control_dt;
+            let tolerance = ctx.cfg.task.goal_tolerance;
+            self.rest = if at_rest(distance, vx, wz, tolerance) {
+                self.rest + 1
+            } else {
+                0
+            };
+            if outcome == Outcome::Running && self.rest >= SETTLE_STEPS {
+                outcome = Outcome::Settled;
+                info.outcome = outcome;
+            }
             let state = StepState {
                 distance,
                 velocity: (c * vx - s * vy, s * vx + c * vy),
@@ -246,16 +260,20 @@ impl Slot {
                 collided,
                 action: norm(cmd),
                 last_action: norm(last),
-                tolerance: ctx.cfg.task.goal_tolerance,
+                tolerance,
             };
-            let terms = Terms::of(&state, &ctx.cfg.reward);
+            let mut terms = Terms::of(&state, &ctx.cfg.reward);
+            if outcome == Outcome::Settled {
+                terms.settled = rest_of_goal(&state, ctx.cfg.reward.goal_window_s);
+            }
             info.reward = terms.reward(&ctx.cfg.reward, ctx.explore, dt);
-            self.goal_share += terms.goal * dt;
+            self.goal_share += terms.goal * dt + terms.settled;
         }
         if outcome != Outcome::Running {
             info.final_distance = self.episode.distance_to_goal((x, y));
-            info.success =
-                outcome == Outcome::TimeOut && info.final_distance <= ctx.cfg.task.goal_tolerance;
+            info.success = outcome == Outcome::Settled
+                || (outcome == Outcome::TimeOut
+                    && info.final_distance <= ctx.cfg.task.goal_tolerance);
             info.goal_share = self.goal_share;
             if ctx.training {
                 let out = outcome == Outcome::OutOfBounds;

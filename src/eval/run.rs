@@ -6,14 +6,11 @@ use super::metrics::TrialResult;
 use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
 use crate::policy::{Embodiment, Policy};
-use crate::task::Outcome;
+use crate::task::{at_rest, Outcome, SETTLE_STEPS};
 use crate::terrain::TerrainGrid;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
 
-/// A trial ends early once the robot has rested this long within the goal tolerance (below
-/// 0.05 m/s and 0.05 rad/s): it would end there.
-const SETTLE_STEPS: u32 = 50;
 /// Trials whose paths are kept for the plot: those on the first layout, at most this many.
 pub const PLOTTED: usize = 8;
 
@@ -99,7 +96,7 @@ pub fn run(
                 r.time_to_goal = Some(r.steps as f32 * cfg.env.control_dt);
             }
             let (v, _, w) = env.velocity(i);
-            settled[i] = if distance <= tolerance && v.abs() < 0.05 && w.abs() < 0.05 {
+            settled[i] = if at_rest(distance, v, w, tolerance) {
                 settled[i] + 1
             } else {
                 0

@@ -1,6 +1,7 @@
-//! The learning curve: one panel per metric of `metrics.csv` over the iterations, each scaled
-//! to its own range, with grey lines at quarters of it (the picture has no text: the build has
-//! no fonts; the provenance file names the panels and their ranges).
+//! The learning curve: one panel per metric of `metrics.csv` over the iterations (light: each
+//! iteration, dark: a moving average of 25), each scaled to its own range, with grey lines at
+//! quarters of it. The picture has no text (the build has no fonts); the provenance file names
+//! the panels and their ranges.
 
 use super::metrics::read_columns;
 use crate::error::{Error, Result};
@@ -9,6 +10,24 @@ use std::path::Path;
 
 const W: u32 = 900;
 const PANEL_H: u32 = 220;
+/// Iterations in the moving average drawn over each raw series.
+const SMOOTH: usize = 25;
+
+/// The mean of each point's last `window` points (fewer at the start).
+fn moving_average(points: &[(f32, f32)], window: usize) -> Vec<(f32, f32)> {
+    let mut sum = 0.0;
+    points
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, y))| {
+            sum += y;
+            if i >= window {
+                sum -= points[i - window].1;
+            }
+            (x, sum / (i + 1).min(window) as f32)
+        })
+        .collect()
+}
 
 /// Draws the columns `panels` of `metrics` (x: iteration) into the PNG `out`, top to bottom.
 pub fn draw_curve(metrics: &Path, panels: &[&str], out: &Path) -> Result<()> {
@@ -48,11 +67,12 @@ pub fn draw_curve(metrics: &Path, panels: &[&str], out: &Path) -> Result<()> {
             .filter(|(_, v)| v.is_finite())
             .map(|(i, &v)| (i as f32, v))
             .collect::<Vec<_>>();
+        let smooth = moving_average(&points, SMOOTH);
         chart
-            .draw_series(std::iter::once(PathElement::new(
-                points,
-                BLUE.stroke_width(2),
-            )))
+            .draw_series([
+                PathElement::new(points, RGBColor(170, 190, 235).stroke_width(1)),
+                PathElement::new(smooth, BLUE.stroke_width(2)),
+            ])
             .map_err(|e| fail(&e))?;
     }
     root.present().map_err(|e| fail(&e))

@@ -29,6 +29,19 @@ pub enum Outcome {
     TimeOut,
     /// The body left its subfield.
     OutOfBounds,
+    /// Training only: the body rested at the goal for `SETTLE_STEPS`, which ends the episode as
+    /// it ends an evaluation trial.
+    Settled,
+}
+
+/// A trial (and a training episode) ends once the robot has rested this many control steps
+/// (1 s) at the goal.
+pub const SETTLE_STEPS: u32 = 50;
+
+/// Whether a robot `distance` from its goal with forward speed `v` and yaw rate `w` rests at
+/// the goal: within `tolerance`, below 0.05 m/s and 0.05 rad/s.
+pub fn at_rest(distance: f32, v: f32, w: f32, tolerance: f32) -> bool {
+    distance <= tolerance && v.abs() < 0.05 && w.abs() < 0.05
 }
 
 impl Episode {

@@ -33,6 +33,8 @@ pub struct Terms {
     pub tracking: f32,
     pub collision: f32,
     pub smoothness: f32,
+    /// On settling at the goal: the goal reward the rest of the episode would have paid.
+    pub settled: f32,
 }
 
 /// Time-based goal reward (Rudin et al. 2022, eq. 1): (1/T_r) · 1/(1 + d²) during the last
@@ -43,6 +45,13 @@ pub fn goal(s: &StepState, window_s: f32) -> f32 {
     } else {
         0.0
     }
+}
+
+/// The goal reward (as a share of its weight) that resting at the current distance for the
+/// rest of the episode would earn: paid at once when settling ends the episode early, so that
+/// ending it costs nothing.
+pub fn rest_of_goal(s: &StepState, window_s: f32) -> f32 {
+    s.time_left_s.min(window_s) / (window_s * (1.0 + s.distance * s.distance))
 }
 
 /// Exploration bias (Rudin et al. 2022): the velocity towards the goal as a share of the
@@ -90,6 +99,7 @@ impl Terms {
             tracking: tracking(s),
             collision: collision(s),
             smoothness: smoothness(s),
+            settled: 0.0,
         }
     }
 
@@ -98,8 +108,9 @@ impl Terms {
     /// exploration bias on; `dt` is the control step.
     pub fn reward(&self, cfg: &RewardConfig, explore: bool, dt: f32) -> f32 {
         let explore = if explore { cfg.exploration } else { 0.0 };
-        let r_task =
-            dt * (cfg.goal * self.goal + explore * self.exploration - cfg.stall * self.stall);
+        let r_task = dt
+            * (cfg.goal * self.goal + explore * self.exploration - cfg.stall * self.stall)
+            + cfg.goal * self.settled;
         let r_reg = -dt
             * (cfg.tracking * self.tracking
                 + cfg.collision * self.collision
@@ -145,6 +156,22 @@ mod tests {
             })
             .sum();
         assert!((total - cfg.goal).abs() < 0.05 * cfg.goal, "{total}");
+    }
+
+    #[test]
+    fn settling_pays_what_resting_to_the_end_would() {
+        let cfg = WheelConfig::shipped().reward;
+        let dt = 0.02;
+        let mut s = state();
+        s.distance = 0.2;
+        s.velocity = (0.0, 0.0);
+        s.time_left_s = 6.0;
+        let per_step = Terms::of(&s, &cfg).reward(&cfg, false, dt);
+        let mut terms = Terms::of(&s, &cfg);
+        terms.settled = rest_of_goal(&s, cfg.goal_window_s);
+        let lump = terms.reward(&cfg, false, dt) - per_step;
+        let stayed = per_step * 6.0 / dt;
+        assert!((lump - stayed).abs() < 1e-3 * stayed, "{lump} vs {stayed}");
     }
 
     #[test]
