@@ -119,9 +119,9 @@ fn the_floor_is_not_an_obstacle() {
 fn the_height_scan_sees_an_obstacle() {
     let cfg = WheelConfig::shipped();
     let scan = HeightScan::new(&cfg.sensors.height_scan);
-    // A 0.4 m box whose footprint covers x in [4.3, 4.7], y in [4.8, 5.2].
+    // A 0.8 m box whose footprint covers x in [4.1, 4.9], y in [4.6, 5.4].
     let block = Obstacle {
-        shape: ObstacleShape::Box { hx: 0.2, hy: 0.2 },
+        shape: ObstacleShape::Box { hx: 0.4, hy: 0.4 },
         x: 4.5,
         y: 5.0,
         yaw: 0.0,
@@ -133,8 +133,8 @@ fn the_height_scan_sees_an_obstacle() {
     let mut seen = 0;
     for (h, &(px, py)) in heights.iter().zip(scan.points()) {
         let (x, y) = (4.0 + px, 5.0 + py);
-        let inside = (x - 4.5).abs() < 0.2 - CELL && (y - 5.0).abs() < 0.2 - CELL;
-        let outside = (x - 4.5).abs() > 0.2 + CELL || (y - 5.0).abs() > 0.2 + CELL;
+        let inside = (x - 4.5).abs() < 0.4 - CELL && (y - 5.0).abs() < 0.4 - CELL;
+        let outside = (x - 4.5).abs() > 0.4 + CELL || (y - 5.0).abs() > 0.4 + CELL;
         if inside {
             assert_eq!(*h, 0.4, "point ({px}, {py}) is on the box");
             seen += 1;
