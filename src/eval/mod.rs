@@ -7,7 +7,7 @@ mod metrics;
 mod plot;
 mod protocol;
 mod report;
-mod run;
+pub mod run;
 
 pub use geodesic::FreeMap;
 pub use metrics::{spl, success_rate, TrialResult};

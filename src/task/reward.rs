@@ -11,6 +11,8 @@ pub struct StepState {
     pub distance: f32,
     /// World-frame velocity of the base, m/s.
     pub velocity: (f32, f32),
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f32,
     /// Unit vector from the base to the goal (zero at the goal).
     pub to_goal: (f32, f32),
     pub v_ref: f32,
@@ -70,12 +72,14 @@ pub fn stall(s: &StepState) -> f32 {
     (speed(s) < 0.1 && s.distance > s.tolerance) as u8 as f32
 }
 
-/// Tracking of the reference speed: ((|v| − v_ref)/v_ref)² away from the goal, (|v|/v_ref)²
-/// within its tolerance, where the robot should stop.
+/// Tracking of the reference speed, |(|v| − v*)|/v_ref + c·|ω|, where the target speed
+/// v* = v_ref · min(1, d / 2d_tol) ramps down to zero at the goal and the closeness
+/// c = 1 − min(1, d / 2d_tol) asks for no turning there: the robot should come to rest at
+/// the goal. The absolute value (not a square) keeps pulling small residual speeds to zero.
 pub fn tracking(s: &StepState) -> f32 {
     let v_ref = s.v_ref.max(1e-3);
-    let target = if s.distance > s.tolerance { v_ref } else { 0.0 };
-    ((speed(s) - target) / v_ref).powi(2)
+    let ramp = (s.distance / (2.0 * s.tolerance)).min(1.0);
+    (speed(s) - v_ref * ramp).abs() / v_ref + (1.0 - ramp) * s.yaw_rate.abs()
 }
 
 /// Collision penalty: 1 while touching an obstacle.
@@ -200,5 +204,20 @@ mod tests {
         let expected = clean * (-cfg.c_reg * 0.02 * (cfg.collision + 2.0 * cfg.smoothness)).exp();
         assert!((penalised - expected).abs() < 1e-6);
         assert_eq!(tracking(&s), 0.0);
+        let mut at_goal = s;
+        at_goal.distance = 0.0;
+        at_goal.velocity = (0.0, 0.0);
+        assert_eq!(tracking(&at_goal), 0.0);
+        at_goal.yaw_rate = 0.5;
+        assert_eq!(tracking(&at_goal), 0.5);
+        at_goal.velocity = (0.3, 0.0);
+        assert!((tracking(&at_goal) - 1.0).abs() < 1e-6);
+        let mut near = s;
+        near.distance = 0.5;
+        near.velocity = (0.3, 0.0);
+        assert!(
+            tracking(&near).abs() < 1e-6,
+            "half speed half-way in the ramp"
+        );
     }
 }
