@@ -298,3 +298,20 @@ fn a_missing_checkpoint_is_a_user_error() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("no/such/policy.safetensors"));
 }
+
+#[test]
+fn the_shipped_expert_is_the_default_policy_and_drives() {
+    let dir = std::env::temp_dir().join(format!("xnav-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("expert.json").to_string_lossy().into_owned();
+    let (code, out, err) = xnav(&[
+        "eval", "--robot", "jackal", "--trials", "20", "--json", &json,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wheel-expert on jackal: 20 trials"), "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["settings"]["rays"][0], "none");
+    // 1000 trials gave SR 0.699 (README); these 20 must not fall to chance.
+    assert!(doc["results"][0]["sr"].as_f64().unwrap() >= 0.6, "{out}");
+}

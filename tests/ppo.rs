@@ -106,7 +106,7 @@ fn a_saved_expert_loads_back_to_the_same_actions() {
     let mut trainer = Trainer::new(&cfg);
     let stats = trainer.iteration();
     let stem = scratch("save").join("expert");
-    let weights = save_checkpoint(&trainer, &stem, &stats, 1.0).unwrap();
+    let weights = save_checkpoint(&trainer, &stem, &stats, 1.0, "test").unwrap();
 
     let mut loaded = Expert::load(&weights).unwrap();
     let mut original = Expert::new(
@@ -145,7 +145,7 @@ fn a_resumed_run_makes_the_same_next_update() {
         s
     };
     let stem = scratch("resume").join("iter_2");
-    let weights = save_checkpoint(&run, &stem, &stats, 2.0).unwrap();
+    let weights = save_checkpoint(&run, &stem, &stats, 2.0, "test").unwrap();
     let (mut resumed, state) = resume_trainer(&cfg, &weights).unwrap();
     assert_eq!(state.iteration, 2);
     assert_eq!(resumed.iteration, run.iteration);

@@ -118,14 +118,7 @@ impl VecEnv {
             cfg.sensors.ground_threshold,
         ));
         let mut env = Self::spread(Context::new(cfg, terrain, RaySource::Off, true, true));
-        let ctx = &env.ctx;
-        env.slots
-            .par_iter_mut()
-            .zip(env.obs.par_chunks_mut(ctx.layout.len))
-            .for_each(|(slot, row)| {
-                slot.start_part_way(ctx);
-                slot.observe(ctx, row);
-            });
+        env.observe_each(|slot, ctx| slot.start_part_way(ctx));
         env
     }
 
@@ -166,12 +159,20 @@ impl VecEnv {
             })
             .collect();
         let mut env = VecEnv::from_slots(ctx, slots);
-        let ctx = &env.ctx;
-        env.slots
-            .par_iter_mut()
-            .zip(env.obs.par_chunks_mut(ctx.layout.len))
-            .for_each(|(slot, row)| slot.observe(ctx, row));
+        env.observe_each(|_, _| {});
         env
+    }
+
+    /// Applies `f` to every env, then writes its observation row, in parallel.
+    fn observe_each(&mut self, f: impl Fn(&mut Slot, &Context) + Sync) {
+        let ctx = &self.ctx;
+        self.slots
+            .par_iter_mut()
+            .zip(self.obs.par_chunks_mut(ctx.layout.len))
+            .for_each(|(slot, row)| {
+                f(slot, ctx);
+                slot.observe(ctx, row);
+            });
     }
 
     fn from_slots(ctx: Context, slots: Vec<Slot>) -> Self {
@@ -196,14 +197,7 @@ impl VecEnv {
 
     /// Starts a new episode in every env.
     pub fn reset_all(&mut self) {
-        let ctx = &self.ctx;
-        self.slots
-            .par_iter_mut()
-            .zip(self.obs.par_chunks_mut(ctx.layout.len))
-            .for_each(|(slot, row)| {
-                slot.reset(ctx);
-                slot.observe(ctx, row);
-            });
+        self.observe_each(|slot, ctx| slot.reset(ctx));
         self.infos.fill(StepInfo::default());
     }
 

@@ -81,19 +81,20 @@ fn row(s: &IterationStats, wall_s: f64) -> Vec<String> {
     ]
 }
 
-/// Writes the checkpoint `stem.*` of the trainer's current state.
+/// Writes the checkpoint `stem.*` of the trainer's current state, trained by code at `commit`.
 pub fn save_checkpoint(
     trainer: &Trainer,
     stem: &Path,
     last: &IterationStats,
     wall_s: f64,
+    commit: &str,
 ) -> Result<PathBuf> {
     let weights = stem.with_extension("safetensors");
     let metrics = serde_json::to_value(last).unwrap_or_default();
     save_weights(&trainer.ppo.model, &weights)?;
     save_state(&trainer.ppo.model, &trainer.ppo.optim, stem)?;
     save_json(
-        &trainer.meta(commit(), metrics),
+        &trainer.meta(commit.to_string(), metrics),
         &stem.with_extension("json"),
     )?;
     save_json(
@@ -148,6 +149,8 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
         message: format!("cannot create the run folder: {e}"),
     })?;
     let first = trainer.iteration;
+    // The code that runs is the code at launch: read the commit now, not when saving.
+    let commit = commit();
     save_json(cfg, &out.join("config.json"))?;
     let metrics_path = out.join("metrics.csv");
     let mut csv = MetricsCsv::open(&metrics_path, &COLUMNS, opts.resume.as_ref().map(|_| first))?;
@@ -201,13 +204,9 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
             let stem = out
                 .join("checkpoints")
                 .join(format!("iter_{:06}", trainer.iteration));
-            checkpoint = save_checkpoint(&trainer, &stem, &last, wall)?;
-            save_checkpoint(
-                &trainer,
-                &out.join("checkpoints").join("latest"),
-                &last,
-                wall,
-            )?;
+            checkpoint = save_checkpoint(&trainer, &stem, &last, wall, &commit)?;
+            let latest = out.join("checkpoints").join("latest");
+            save_checkpoint(&trainer, &latest, &last, wall, &commit)?;
         }
         if interrupted {
             break;
@@ -223,7 +222,7 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     );
     let provenance = serde_json::json!({
         "command": std::env::args().collect::<Vec<_>>().join(" "),
-        "commit": commit(),
+        "commit": commit,
         "machine": machine(),
         "threads": rayon::current_num_threads(),
         "iterations": trainer.iteration,
