@@ -4,7 +4,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use xnav::config::{ActivationKind, NetConfig, WheelConfig};
-use xnav::nn::{device, matrix, train_device, values, ActorCritic};
+use xnav::nn::{device, matrix, sample_component, train_device, values, ActorCritic};
 use xnav::policy::{Embodiment, Expert, Policy};
 use xnav::rl::ppo::Ppo;
 use xnav::rl::runner::{resume_trainer, save_checkpoint};
@@ -37,15 +37,10 @@ fn bandit_rollout(ppo: &Ppo, rollout: &mut Rollout, rng: &mut ChaCha8Rng) -> f32
         let mut lp = 0.0;
         let mut reward = 0.0;
         for k in 0..2 {
-            let z: f32 = {
-                let u1: f32 = rng.random_range(f32::EPSILON..1.0);
-                let u2: f32 = rng.random();
-                (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
-            };
-            let a = means[2 * i + k] + log_std[k].exp() * z;
+            let (a, term) = sample_component(means[2 * i + k], log_std[k], rng);
+            lp += term;
             rollout.actions[2 * i + k] = a;
             rollout.means[2 * i + k] = means[2 * i + k];
-            lp += -0.5 * z * z - log_std[k] - 0.918_938_5;
             reward -= (a - target[k]).powi(2);
             err += (means[2 * i + k] - target[k]).powi(2);
         }

@@ -10,6 +10,18 @@ use burn::tensor::{Device, Tensor};
 /// ½·ln(2π).
 const HALF_LN_2PI: f32 = 0.918_938_5;
 
+/// Draws one action component from N(mean, σ²) with σ = exp(log_std), by Box–Muller (rand 0.9
+/// has no normal distribution of its own); returns it with its term of log π.
+pub fn sample_component(mean: f32, log_std: f32, rng: &mut impl rand::Rng) -> (f32, f32) {
+    let u1: f32 = rng.random_range(f32::EPSILON..1.0);
+    let u2: f32 = rng.random();
+    let z = (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos();
+    (
+        mean + log_std.exp() * z,
+        -0.5 * z * z - log_std - HALF_LN_2PI,
+    )
+}
+
 #[derive(Module, Debug)]
 pub struct ActorCritic {
     actor: Mlp,

@@ -6,7 +6,7 @@ mod actor_critic;
 mod mlp;
 mod normalizer;
 
-pub use actor_critic::{ActorCritic, Gaussian};
+pub use actor_critic::{sample_component, ActorCritic, Gaussian};
 pub use mlp::Mlp;
 pub use normalizer::Normalizer;
 

@@ -5,18 +5,15 @@ use super::ppo::{Ppo, UpdateStats};
 use super::storage::Rollout;
 use crate::config::WheelConfig;
 use crate::env::VecEnv;
-use crate::nn::{device, matrix, train_device, values, ActorCritic, Normalizer};
+use crate::nn::{device, matrix, sample_component, train_device, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, WHEELED_ACTION};
 use crate::policy::expert::{command, ExpertMeta, FORMAT};
 use crate::task::Outcome;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
-
-/// ½·ln(2π).
-const HALF_LN_2PI: f32 = 0.918_938_5;
 
 /// What one iteration did.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
@@ -71,13 +68,6 @@ pub struct Trainer {
     goal_window: (f32, usize),
     pub iteration: usize,
     pub env_steps: u64,
-}
-
-/// A standard normal draw by Box–Muller (rand 0.9 has no normal distribution of its own).
-fn normal(rng: &mut impl Rng) -> f32 {
-    let u1: f32 = rng.random_range(f32::EPSILON..1.0);
-    let u2: f32 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos()
 }
 
 impl Trainer {
@@ -136,7 +126,6 @@ impl Trainer {
         let dev = device();
         let (n, d, a) = (self.env.num_envs(), self.layout.len, WHEELED_ACTION);
         let log_std: Vec<f32> = self.ppo.model.std().iter().map(|s| s.ln()).collect();
-        let std: Vec<f32> = log_std.iter().map(|l| l.exp()).collect();
         self.rollout.log_std.clone_from(&log_std);
         let gamma = self.cfg.ppo.gamma;
         let mut rows = vec![0.0f32; n * d];
@@ -156,11 +145,10 @@ impl Trainer {
             for i in 0..n {
                 let mut lp = 0.0;
                 for k in 0..a {
-                    let z = normal(&mut self.rng);
-                    let act = means[i * a + k] + std[k] * z;
+                    let (act, term) = sample_component(means[i * a + k], log_std[k], &mut self.rng);
                     r.actions[(base + i) * a + k] = act;
                     r.means[(base + i) * a + k] = means[i * a + k];
-                    lp += -0.5 * z * z - log_std[k] - HALF_LN_2PI;
+                    lp += term;
                 }
                 r.log_probs[base + i] = lp;
                 r.values[base + i] = vals[i];
