@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod config;
+pub mod distill;
 pub mod draw;
 pub mod embodiment;
 pub mod env;

@@ -3,13 +3,13 @@
 
 use super::{wheel_config, ConfigArg};
 use serde_json::json;
-use std::path::PathBuf;
-use xnav::config::{DwaConfig, WheelConfig};
+use std::path::{Path, PathBuf};
+use xnav::config::{DwaConfig, InferenceMode, WheelConfig};
 use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
 use xnav::env::RaySource;
 use xnav::eval::{evaluate, table, CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
 use xnav::policy::expert::SHIPPED;
-use xnav::policy::{Dwa, Expert, Policy};
+use xnav::policy::{nav_act, Dwa, Expert, NavActPolicy, Policy};
 use xnav::Error;
 
 #[derive(clap::Args)]
@@ -26,9 +26,9 @@ pub struct Args {
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
     /// Policies, comma-separated: `wheel-expert` (the shipped PPO expert, compiled in), `dwa`
-    /// (the classical baseline), or an expert checkpoint (`NAME.safetensors` beside its
-    /// `NAME.json`). An expert reads the height scan and its body's parameters (privileged,
-    /// simulation only), so it casts no rays.
+    /// (the classical baseline), or a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
+    /// an expert or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
+    /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
     #[arg(long, value_delimiter = ',', default_value = "wheel-expert")]
     policy: Vec<String>,
     /// DWA weights and sampling (default: the shipped configs/dwa.toml).
@@ -46,6 +46,9 @@ pub struct Args {
     /// Rays from the depth camera (as on the robot) or the fast raster rays (quicker).
     #[arg(long, value_enum, default_value = "camera")]
     rays: Rays,
+    /// How Nav-ACT turns chunks into actions (default: its configuration's, `te` for wheels).
+    #[arg(long, value_enum)]
+    inference: Option<InferenceMode>,
     /// Write every figure and the settings as JSON.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -93,7 +96,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut policies = args
         .policy
         .iter()
-        .map(|name| load_policy(name, &cfg, &dwa_cfg))
+        .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
@@ -150,33 +153,48 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `dwa`, the shipped expert or an expert checkpoint, whose height scan must match `cfg`'s.
+/// `dwa`, the shipped expert, or a checkpoint (an expert's, whose height scan must match
+/// `cfg`'s, or Nav-ACT's, told apart by the format in its metadata).
 fn load_policy(
     name: &str,
     cfg: &WheelConfig,
     dwa_cfg: &DwaConfig,
+    inference: Option<InferenceMode>,
 ) -> anyhow::Result<Box<dyn Policy>> {
-    Ok(match name {
-        "dwa" => Box::new(Dwa::new(dwa_cfg.clone())),
-        path => {
-            let expert = if path == SHIPPED {
-                Expert::shipped()?
-            } else {
-                Expert::load(std::path::Path::new(path))?
-            };
-            let scan = cfg.sensors.height_scan.grid();
-            if expert.scan_points() != scan.0 * scan.1 {
-                return Err(Error::config(
-                    path,
-                    format!(
-                        "it reads a height scan of {} points; this configuration's has {}",
-                        expert.scan_points(),
-                        scan.0 * scan.1
-                    ),
-                )
-                .into());
-            }
-            Box::new(expert)
+    if name == "dwa" {
+        return Ok(Box::new(Dwa::new(dwa_cfg.clone())));
+    }
+    if name != SHIPPED && is_nav_act(Path::new(name)) {
+        let mut policy = NavActPolicy::load(Path::new(name))?;
+        if let Some(mode) = inference {
+            policy.mode = mode;
         }
-    })
+        return Ok(Box::new(policy));
+    }
+    let expert = if name == SHIPPED {
+        Expert::shipped()?
+    } else {
+        Expert::load(Path::new(name))?
+    };
+    let scan = cfg.sensors.height_scan.grid();
+    if expert.scan_points() != scan.0 * scan.1 {
+        return Err(Error::config(
+            name,
+            format!(
+                "it reads a height scan of {} points; this configuration's has {}",
+                expert.scan_points(),
+                scan.0 * scan.1
+            ),
+        )
+        .into());
+    }
+    Ok(Box::new(expert))
+}
+
+/// Whether the checkpoint's metadata says it is Nav-ACT's.
+fn is_nav_act(weights: &Path) -> bool {
+    std::fs::read_to_string(weights.with_extension("json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v["format"] == nav_act::FORMAT)
 }

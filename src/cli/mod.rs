@@ -3,6 +3,7 @@
 //! exit with 2 as well.
 
 mod bench;
+mod distill;
 mod eval;
 mod preview;
 mod robots;
@@ -30,6 +31,9 @@ enum Command {
     Preview(preview::Args),
     /// Train a PPO expert with privileged observations (height scan, body parameters).
     TrainExpert(train::Args),
+    /// Distil the experts into Nav-ACT by multi-expert DAgger; the student sees only depth rays,
+    /// the goal, the reference speed, its size and its proprioception.
+    Distill(distill::Args),
     /// Evaluate a policy on robots with the paper's protocol: SR and SPL, table, JSON, plot.
     Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
@@ -56,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Robots => robots::run(),
         Command::Eval(args) => eval::run(args),
         Command::TrainExpert(args) => train::run(args),
+        Command::Distill(args) => distill::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,12 +3,14 @@
 //! file, the key, the value and what is allowed.
 
 mod check;
+mod distill;
 mod dwa;
 mod robot;
 mod train;
 mod wheel;
 
 pub use check::Check;
+pub use distill::*;
 pub use dwa::DwaConfig;
 pub use robot::*;
 pub use train::*;

@@ -109,15 +109,16 @@ impl VecEnv {
 
     /// Training envs on a freshly generated terrain: as `new`, and each step also computes its
     /// reward; at an episode's end the curriculum picks the next level and the env draws a new
-    /// random body. No rays are cast: the expert reads the height scan. The first episodes
-    /// start part-way through their time (as legged_gym randomises `episode_length_buf`), so
-    /// that the envs' episodes do not all end in the same iteration.
-    pub fn training(cfg: &WheelConfig) -> Self {
+    /// random body. The expert reads the height scan, so PPO casts no rays (`RaySource::Off`);
+    /// distillation casts the fast rays for the student. The first episodes start part-way
+    /// through their time (as legged_gym randomises `episode_length_buf`), so that the envs'
+    /// episodes do not all end in the same iteration.
+    pub fn training(cfg: &WheelConfig, rays: RaySource) -> Self {
         let terrain = Arc::new(TerrainGrid::generate(
             &cfg.terrain,
             cfg.sensors.ground_threshold,
         ));
-        let mut env = Self::spread(Context::new(cfg, terrain, RaySource::Off, true, true));
+        let mut env = Self::spread(Context::new(cfg, terrain, rays, true, true));
         env.observe_each(|slot, ctx| slot.start_part_way(ctx));
         env
     }

@@ -1,13 +1,17 @@
-//! burn modules: the MLP and the PPO actor-critic built from it. The device is chosen here
+//! burn modules: the MLP, the PPO actor-critic built from it, and Nav-ACT. The device is chosen here
 //! and nowhere else: the flex CPU backend by default, a GPU one with the `wgpu` or `cuda`
 //! cargo feature.
 
 mod actor_critic;
+mod clip;
 mod mlp;
+mod nav_act;
 mod normalizer;
 
 pub use actor_critic::{sample_component, ActorCritic, Gaussian};
+pub use clip::clip_global_norm;
 pub use mlp::Mlp;
+pub use nav_act::NavAct;
 pub use normalizer::Normalizer;
 
 use burn::tensor::{Device, Tensor, TensorData};

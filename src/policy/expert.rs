@@ -127,10 +127,36 @@ impl Expert {
         self.meta.layout.height_scan.len()
     }
 
-    /// Mean actions `[n, 2]` for normalised expert rows.
-    pub fn mean_actions(&self, rows: Vec<f32>, n: usize) -> Vec<f32> {
-        let obs = matrix(rows, n, self.meta.layout.len, &device());
-        values(self.model.policy(obs).mean)
+    /// The expert's actions, as shares of the limits clipped to [−1, 1], for the envs `envs`
+    /// of the sensor rows `obs`; `inputs(i)` gives env `i`'s last action (as shares) and its
+    /// body's `[mass, length, width, height]`.
+    pub fn shares(
+        &mut self,
+        layout: &SensorLayout,
+        obs: &[f32],
+        envs: &[usize],
+        inputs: impl Fn(usize) -> ([f32; 2], [f32; 4]),
+    ) -> Vec<[f32; 2]> {
+        if envs.is_empty() {
+            return Vec::new();
+        }
+        let l = &self.meta.layout;
+        self.rows.clear();
+        self.rows.resize(envs.len() * l.len, 0.0);
+        for (k, &i) in envs.iter().enumerate() {
+            let row = &obs[i * layout.len..(i + 1) * layout.len];
+            let out = &mut self.rows[k * l.len..(k + 1) * l.len];
+            let (last, body) = inputs(i);
+            l.fill(layout, row, last, body, out);
+        }
+        self.meta.normalizer.apply(&mut self.rows);
+        let rows = std::mem::take(&mut self.rows);
+        let obs = matrix(rows, envs.len(), l.len, &device());
+        let means = values(self.model.policy(obs).mean);
+        means
+            .chunks_exact(WHEELED_ACTION)
+            .map(|m| [m[0].clamp(-1.0, 1.0), m[1].clamp(-1.0, 1.0)])
+            .collect()
     }
 }
 
@@ -152,30 +178,18 @@ impl Policy for Expert {
     }
 
     fn act(&mut self, layout: &SensorLayout, obs: &[f32], live: &[bool], actions: &mut [f32]) {
-        let l = &self.meta.layout;
         let live_rows: Vec<usize> = (0..live.len()).filter(|&i| live[i]).collect();
-        if live_rows.is_empty() {
-            return;
-        }
-        self.rows.clear();
-        self.rows.resize(live_rows.len() * l.len, 0.0);
-        for (k, &i) in live_rows.iter().enumerate() {
-            let row = &obs[i * layout.len..(i + 1) * layout.len];
-            let out = &mut self.rows[k * l.len..(k + 1) * l.len];
-            l.fill(layout, row, self.last[i], self.robots[i].0, out);
-        }
-        self.meta.normalizer.apply(&mut self.rows);
-        let rows = std::mem::take(&mut self.rows);
-        let means = self.mean_actions(rows, live_rows.len());
-        for (k, &i) in live_rows.iter().enumerate() {
-            let a = [
-                means[2 * k].clamp(-1.0, 1.0),
-                means[2 * k + 1].clamp(-1.0, 1.0),
-            ];
-            self.last[i] = a;
-            let (v, w) = command(a, self.robots[i].1);
+        let (robots, mut last) = (
+            std::mem::take(&mut self.robots),
+            std::mem::take(&mut self.last),
+        );
+        let shares = self.shares(layout, obs, &live_rows, |i| (last[i], robots[i].0));
+        for (a, &i) in shares.iter().zip(&live_rows) {
+            last[i] = *a;
+            let (v, w) = command(*a, robots[i].1);
             actions[2 * i] = v;
             actions[2 * i + 1] = w;
         }
+        (self.robots, self.last) = (robots, last);
     }
 }

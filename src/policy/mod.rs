@@ -1,12 +1,16 @@
 //! The one `Policy` trait through which the evaluator drives a batch of envs, and its kinds:
-//! the classical DWA baseline and the PPO expert.
+//! the classical DWA baseline, the PPO expert and Nav-ACT.
 
 mod costmap;
 mod dwa;
 pub mod expert;
+pub mod nav_act;
+mod temporal_ensemble;
 
 pub use dwa::Dwa;
 pub use expert::Expert;
+pub use nav_act::NavActPolicy;
+pub use temporal_ensemble::TemporalEnsemble;
 
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;

@@ -8,11 +8,9 @@ use crate::nn::{train_device, ActorCritic};
 use crate::obs::WHEELED_ACTION;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{commit, draw_curve, machine, read_columns, MetricsCsv};
-use indicatif::{ProgressBar, ProgressStyle};
+use crate::run::{commit, draw_curve, iteration_bar, machine, read_columns, stop_flag, MetricsCsv};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 const COLUMNS: [&str; 18] = [
@@ -154,30 +152,8 @@ pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     save_json(cfg, &out.join("config.json"))?;
     let metrics_path = out.join("metrics.csv");
     let mut csv = MetricsCsv::open(&metrics_path, &COLUMNS, opts.resume.as_ref().map(|_| first))?;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        // The first Ctrl-C finishes the iteration and checkpoints; a second one exits at once.
-        // A second handler cannot be installed (tests run several trainings): ignore that.
-        let _ = ctrlc::set_handler(move || {
-            if stop.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-        });
-    }
-    let bar = if opts.progress {
-        ProgressBar::new(opts.iterations as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{pos:>5}/{len} [{bar:25}] {msg} {elapsed} elapsed, ETA {eta}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    bar.set_position(first as u64);
+    let stop = stop_flag();
+    let bar = iteration_bar(opts.iterations, first, opts.progress);
     let t0 = Instant::now();
     let mut last = IterationStats::default();
     let mut checkpoint = out.join("checkpoints").join("latest.safetensors");

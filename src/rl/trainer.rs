@@ -4,7 +4,7 @@
 use super::ppo::{Ppo, UpdateStats};
 use super::storage::Rollout;
 use crate::config::WheelConfig;
-use crate::env::VecEnv;
+use crate::env::{RaySource, VecEnv};
 use crate::nn::{device, matrix, sample_component, train_device, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, WHEELED_ACTION};
 use crate::policy::expert::{command, ExpertMeta, FORMAT};
@@ -73,7 +73,7 @@ pub struct Trainer {
 impl Trainer {
     /// A fresh run: envs, a randomly initialised actor-critic (seeded by `train.seed`).
     pub fn new(cfg: &WheelConfig) -> Self {
-        let env = VecEnv::training(cfg);
+        let env = VecEnv::training(cfg, RaySource::Off);
         let layout = ExpertLayout::wheeled(env.height_scan().len());
         let dev = train_device();
         dev.seed(cfg.train.seed);

@@ -3,9 +3,11 @@
 
 pub mod checkpoint;
 mod curve;
+mod job;
 mod metrics;
 
 pub use curve::draw_curve;
+pub use job::{iteration_bar, stop_flag};
 pub use metrics::{read_columns, MetricsCsv};
 
 /// This machine in words: CPU model, logical cores, memory (from /proc on Linux).

@@ -5,6 +5,10 @@
 //! x axis, so ray 0 looks right), each the horizontal distance to the nearest obstacle clamped
 //! to 0.2–8 m.
 
+mod unified;
+
+pub use unified::{UnifiedLayout, UNIFIED_ACTION, UNIFIED_PROPRIO};
+
 use std::f32::consts::FRAC_PI_2;
 use std::ops::Range;
 
