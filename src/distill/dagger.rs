@@ -65,6 +65,8 @@ pub struct DistillState {
     pub iteration: usize,
     pub env_steps: u64,
     pub wall_s: f64,
+    /// Each env's curriculum level.
+    pub levels: Vec<usize>,
 }
 
 pub struct Dagger {
@@ -300,6 +302,25 @@ impl Dagger {
             iteration: self.iteration,
             env_steps: self.env_steps,
             wall_s,
+            levels: (0..self.env.num_envs())
+                .map(|i| self.env.subfield(i).level)
+                .collect(),
         }
+    }
+
+    /// Continues at `state`: its counters, each env on its saved level with a new body and
+    /// episode, and a fresh stream of minibatch and β draws (stream `iteration` of the seed).
+    pub fn restore(&mut self, state: &DistillState) {
+        self.iteration = state.iteration;
+        self.env_steps = state.env_steps;
+        for (i, &level) in state.levels.iter().enumerate().take(self.env.num_envs()) {
+            self.env.place_on_level(i, level);
+            let robot = embodiment(self.env.body(i));
+            self.student.restart(i, &robot);
+            self.last_share[i] = [0.0; 2];
+        }
+        self.labels = ChunkLabels::new(self.env.num_envs(), self.cfg.nav_act.chunk);
+        self.rng = ChaCha8Rng::seed_from_u64(self.cfg.train.seed);
+        self.rng.set_stream(state.iteration as u64);
     }
 }

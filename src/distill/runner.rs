@@ -121,6 +121,8 @@ fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
     }
     let state: DistillState = load_json(&state_path)?;
     let model = NavAct::new(meta.layout.len, &meta.config.nav_act, &train_device());
+    // The learner's own AdamW (with its weight decay) takes the saved moments; a plain Adam
+    // holds its place meanwhile.
     let optim = std::mem::replace(
         &mut dagger.learner.optim,
         burn::optim::AdamConfig::new().init(),
@@ -130,8 +132,7 @@ fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
     dagger.learner.optim = optim;
     dagger.student.model = dagger.learner.inference_model();
     dagger.student.meta.normalizer = meta.normalizer;
-    dagger.iteration = state.iteration;
-    dagger.env_steps = state.env_steps;
+    dagger.restore(&state);
     Ok(state)
 }
 
