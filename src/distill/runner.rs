@@ -1,6 +1,6 @@
-//! `xnav distill`: DAgger iterations with a progress bar, a `metrics.csv` row each, atomic
-//! checkpoints every `train.checkpoint_every` iterations, at the end and at Ctrl-C, the
-//! learning curve and the provenance file. A resumed run gets back Nav-ACT, AdamW's state, the
+//! `xnav distill`: DAgger as a `run::Job` (progress bar, `metrics.csv`, atomic checkpoints
+//! every `train.checkpoint_every` iterations, at the end and at Ctrl-C, the learning curve and
+//! the provenance file). A resumed run gets back Nav-ACT, AdamW's state, the
 //! normaliser and the counters; the aggregated dataset is not saved (it is gigabytes), so it
 //! starts empty and fills again from the resumed student's own driving.
 
@@ -12,10 +12,8 @@ use crate::policy::expert::SHIPPED;
 use crate::policy::nav_act::NavActMeta;
 use crate::policy::Expert;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{commit, draw_curve, iteration_bar, machine, read_columns, stop_flag, MetricsCsv};
+use crate::run::{resumable, run_job, Job, JobEnd, JobSpec};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::Ordering;
-use std::time::Instant;
 
 const COLUMNS: [&str; 13] = [
     "iteration",
@@ -44,31 +42,7 @@ pub struct DistillOptions {
     pub progress: bool,
 }
 
-#[derive(Clone, Debug)]
-pub struct DistillSummary {
-    pub checkpoint: PathBuf,
-    pub last: DistillStats,
-    pub wall_s: f64,
-    pub interrupted: bool,
-}
-
-fn row(s: &DistillStats, wall_s: f64) -> Vec<String> {
-    vec![
-        s.iteration.to_string(),
-        format!("{:.3}", s.beta),
-        format!("{:.3e}", s.learning_rate),
-        format!("{:.5}", s.loss),
-        format!("{:.4}", s.action_error),
-        format!("{:.4}", s.success),
-        s.episodes.to_string(),
-        format!("{:.3}", s.level),
-        s.samples.to_string(),
-        format!("{:.3}", s.env_s),
-        format!("{:.3}", s.learner_s),
-        s.env_steps.to_string(),
-        format!("{:.1}", wall_s),
-    ]
-}
+pub type DistillSummary = JobEnd<DistillStats>;
 
 /// The expert named in the configuration: the shipped one, or a checkpoint.
 pub fn load_expert(name: &str) -> Result<Expert> {
@@ -99,19 +73,63 @@ pub fn save_checkpoint(
     Ok(weights)
 }
 
+impl Job for Dagger {
+    type Stats = DistillStats;
+
+    fn done(&self) -> usize {
+        self.iteration
+    }
+
+    fn iterate(&mut self) -> DistillStats {
+        self.iteration()
+    }
+
+    fn row(s: &DistillStats, wall_s: f64) -> Vec<String> {
+        vec![
+            s.iteration.to_string(),
+            format!("{:.3}", s.beta),
+            format!("{:.3e}", s.learning_rate),
+            format!("{:.5}", s.loss),
+            format!("{:.4}", s.action_error),
+            format!("{:.4}", s.success),
+            s.episodes.to_string(),
+            format!("{:.3}", s.level),
+            s.samples.to_string(),
+            format!("{:.3}", s.env_s),
+            format!("{:.3}", s.learner_s),
+            s.env_steps.to_string(),
+            format!("{:.1}", wall_s),
+        ]
+    }
+
+    fn message(s: &DistillStats) -> String {
+        format!(
+            "loss {:.4} error {:5.3} success {:5.1}% beta {:.2} {} samples",
+            s.loss,
+            s.action_error,
+            100.0 * s.success,
+            s.beta,
+            s.samples
+        )
+    }
+
+    fn save(&self, stem: &Path, last: &DistillStats, wall_s: f64, commit: &str) -> Result<PathBuf> {
+        save_checkpoint(self, stem, last, wall_s, commit)
+    }
+
+    fn provenance(&self) -> serde_json::Value {
+        serde_json::json!({
+            "mode": self.mode,
+            "expert": self.cfg.experts.wheeled,
+            "iterations": self.iteration,
+            "env_steps": self.env_steps,
+        })
+    }
+}
+
 /// Puts the checkpoint `weights` (its `.safetensors`) back into a fresh `dagger`.
 fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
-    let stem = weights.with_extension("");
-    let state_path = stem.with_extension("train.json");
-    if !weights.exists() || !state_path.exists() {
-        return Err(Error::config(
-            weights,
-            format!(
-                "not a resumable checkpoint: expected it and {}",
-                state_path.display()
-            ),
-        ));
-    }
+    let (stem, state_path) = resumable(weights)?;
     let meta: NavActMeta = load_json(&stem.with_extension("json"))?;
     if meta.layout != dagger.student.meta.layout || meta.config.nav_act != dagger.cfg.nav_act {
         return Err(Error::config(
@@ -138,87 +156,21 @@ fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
 
 /// Distils the experts of `cfg` into Nav-ACT, into `opts.out`.
 pub fn distill(cfg: &DistillConfig, opts: &DistillOptions) -> Result<DistillSummary> {
-    let out = &opts.out;
     let expert = load_expert(&cfg.experts.wheeled)?;
     let sim = expert.meta.config.clone();
     let mut dagger = Dagger::new(cfg, sim, expert, opts.mode);
-    let wall0 = match &opts.resume {
-        Some(ckpt) => resume(&mut dagger, ckpt)?.wall_s,
-        None => 0.0,
+    let resumed_wall_s = match &opts.resume {
+        Some(ckpt) => Some(resume(&mut dagger, ckpt)?.wall_s),
+        None => None,
     };
-    std::fs::create_dir_all(out.join("checkpoints")).map_err(|e| Error::Output {
-        file: out.clone(),
-        message: format!("cannot create the run folder: {e}"),
-    })?;
-    let first = dagger.iteration;
-    let commit = commit();
-    save_json(cfg, &out.join("config.json"))?;
-    let metrics_path = out.join("metrics.csv");
-    let mut csv = MetricsCsv::open(&metrics_path, &COLUMNS, opts.resume.as_ref().map(|_| first))?;
-    let stop = stop_flag();
-    let bar = iteration_bar(opts.iterations, first, opts.progress);
-    let t0 = Instant::now();
-    let mut last = DistillStats::default();
-    let mut checkpoint = out.join("checkpoints").join("latest.safetensors");
-    let mut interrupted = false;
-    while dagger.iteration < opts.iterations {
-        last = dagger.iteration();
-        let wall = wall0 + t0.elapsed().as_secs_f64();
-        csv.row(&row(&last, wall))?;
-        bar.set_position(dagger.iteration as u64);
-        bar.set_message(format!(
-            "loss {:.4} error {:5.3} success {:5.1}% beta {:.2} {} samples",
-            last.loss,
-            last.action_error,
-            100.0 * last.success,
-            last.beta,
-            last.samples
-        ));
-        interrupted = stop.load(Ordering::SeqCst);
-        let due = dagger.iteration.is_multiple_of(cfg.train.checkpoint_every);
-        if due || interrupted || dagger.iteration == opts.iterations {
-            let stem = out
-                .join("checkpoints")
-                .join(format!("iter_{:06}", dagger.iteration));
-            checkpoint = save_checkpoint(&dagger, &stem, &last, wall, &commit)?;
-            save_checkpoint(
-                &dagger,
-                &out.join("checkpoints").join("latest"),
-                &last,
-                wall,
-                &commit,
-            )?;
-        }
-        if interrupted {
-            break;
-        }
-    }
-    bar.finish();
-    draw_curve(&metrics_path, &CURVE, &out.join("learning_curve.png"))?;
-    let wall_s = wall0 + t0.elapsed().as_secs_f64();
-    let times = read_columns(&metrics_path, &["env_s", "learner_s"])?;
-    let sum = |c: &[f32]| c.iter().map(|&t| t as f64).sum::<f64>();
-    let provenance = serde_json::json!({
-        "command": std::env::args().collect::<Vec<_>>().join(" "),
-        "commit": commit,
-        "machine": machine(),
-        "threads": rayon::current_num_threads(),
-        "mode": opts.mode,
-        "expert": cfg.experts.wheeled,
-        "iterations": dagger.iteration,
-        "env_steps": dagger.env_steps,
-        "wall_s": wall_s,
-        "collection_s": sum(&times[0]),
-        "learner_s": sum(&times[1]),
-        "interrupted": interrupted,
-        "checkpoint": checkpoint,
-        "final": last,
-    });
-    save_json(&provenance, &out.join("provenance.json"))?;
-    Ok(DistillSummary {
-        checkpoint,
-        last,
-        wall_s,
-        interrupted,
-    })
+    let spec = JobSpec {
+        out: &opts.out,
+        columns: &COLUMNS,
+        curve: &CURVE,
+        iterations: opts.iterations,
+        checkpoint_every: cfg.train.checkpoint_every,
+        resumed_wall_s,
+        progress: opts.progress,
+    };
+    run_job(&mut dagger, cfg, &spec)
 }

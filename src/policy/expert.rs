@@ -6,7 +6,7 @@ use crate::config::WheelConfig;
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
-use crate::run::checkpoint::{load_json, load_weights};
+use crate::run::checkpoint::{load_meta, load_weights};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -52,24 +52,7 @@ pub struct Expert {
 impl Expert {
     /// Loads `NAME.safetensors` and its `NAME.json`.
     pub fn load(path: &Path) -> Result<Self> {
-        if !path.exists() {
-            return Err(Error::config(
-                path,
-                "no such checkpoint; policies: wheel-expert, dwa, or an expert's .safetensors file",
-            ));
-        }
-        let meta_path = path.with_extension("json");
-        if !meta_path.exists() {
-            return Err(Error::config(
-                path,
-                format!("its metadata {} is missing", meta_path.display()),
-            ));
-        }
-        let meta: ExpertMeta = load_json(&meta_path)?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "expert".into());
+        let (meta, meta_path, name) = load_meta::<ExpertMeta>(path)?;
         Self::from_parts(meta, path, None, &meta_path, name)
     }
 

@@ -9,7 +9,7 @@ use crate::config::{DistillConfig, InferenceMode};
 use crate::error::{Error, Result};
 use crate::nn::{device, values, NavAct, Normalizer};
 use crate::obs::{SensorLayout, UnifiedLayout, UNIFIED_ACTION};
-use crate::run::checkpoint::{load_json, load_weights};
+use crate::run::checkpoint::{load_meta, load_weights};
 use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -62,18 +62,7 @@ pub struct NavActPolicy {
 impl NavActPolicy {
     /// Loads `NAME.safetensors` and its `NAME.json`.
     pub fn load(path: &Path) -> Result<Self> {
-        let meta_path = path.with_extension("json");
-        if !meta_path.exists() {
-            return Err(Error::config(
-                path,
-                format!("its metadata {} is missing", meta_path.display()),
-            ));
-        }
-        let meta: NavActMeta = load_json(&meta_path)?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "nav-act".into());
+        let (meta, meta_path, name) = load_meta::<NavActMeta>(path)?;
         Self::from_parts(meta, path, None, &meta_path, name)
     }
 

@@ -46,6 +46,29 @@ pub fn load_json<T: DeserializeOwned>(path: &Path) -> Result<T> {
         .map_err(|e| Error::config(path, format!("not a checkpoint's metadata: {e}")))
 }
 
+/// The metadata `NAME.json` beside the checkpoint `NAME.safetensors`, its path, and the name
+/// reports give the policy (the file's stem).
+pub fn load_meta<T: DeserializeOwned>(weights: &Path) -> Result<(T, PathBuf, String)> {
+    if !weights.exists() {
+        return Err(Error::config(
+            weights,
+            "no such checkpoint; policies: xnav, wheel-expert, dwa, or a checkpoint's .safetensors file",
+        ));
+    }
+    let meta_path = weights.with_extension("json");
+    if !meta_path.exists() {
+        return Err(Error::config(
+            weights,
+            format!("its metadata {} is missing", meta_path.display()),
+        ));
+    }
+    let meta = load_json(&meta_path)?;
+    let name = weights
+        .file_stem()
+        .map_or("policy".into(), |s| s.to_string_lossy().into_owned());
+    Ok((meta, meta_path, name))
+}
+
 /// The weights in safetensors, named by module path (`actor.layers.0.weight`, …).
 pub fn save_weights<M: Module>(model: &M, path: &Path) -> Result<()> {
     atomically(path, |tmp| {
