@@ -13,8 +13,8 @@ pub struct Args {
     /// Run folder: metrics.csv, checkpoints/, learning_curve.png, provenance.json.
     #[arg(long, value_name = "DIR", default_value = "runs/distill")]
     out: PathBuf,
-    /// DAgger iterations in all (default: train.iterations), over which the learning rate falls;
-    /// a resumed run counts those before it.
+    /// DAgger iterations in all (default: train.iterations); a resumed run counts those before
+    /// it. The learning rate falls over train.iterations and stays at its end value after them.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     iterations: Option<u32>,
     /// Envs the student drives (default: dagger.num_envs).
@@ -39,15 +39,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(n) = args.num_envs {
         cfg.dagger.num_envs = n as usize;
     }
-    if let Some(n) = args.iterations {
-        cfg.train.iterations = n as usize;
-    }
     if let Some(s) = args.seed {
         cfg.train.seed = s;
     }
     let opts = DistillOptions {
         out: args.out.clone(),
-        iterations: cfg.train.iterations,
+        iterations: args.iterations.map_or(cfg.train.iterations, |n| n as usize),
         resume: args.resume,
         mode: args.mode,
         progress: true,

@@ -75,7 +75,7 @@ pub struct DaggerConfig {
     pub batch: usize,
     pub updates_per_iteration: usize,
     /// AdamW's learning rate falls linearly from `learning_rate` to `learning_rate_end` over
-    /// `train.iterations`.
+    /// `train.iterations`, and stays there in iterations after them (a run extended by resuming).
     pub learning_rate: f64,
     pub learning_rate_end: f64,
     pub weight_decay: f32,
