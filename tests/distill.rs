@@ -246,18 +246,32 @@ fn save_then_load_gives_identical_actions() {
 
 #[test]
 fn the_paper_configuration_keeps_the_paper_sizes() {
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/paper/distill.toml"));
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/paper/distill.toml"
+    ));
     let paper: DistillConfig = xnav::config::load(path).unwrap();
     let n = &paper.nav_act;
     assert_eq!(
-        (n.d_model, n.heads, n.layers, n.obs_frames, n.chunk, n.history),
+        (
+            n.d_model,
+            n.heads,
+            n.layers,
+            n.obs_frames,
+            n.chunk,
+            n.history
+        ),
         (256, 4, 2, 4, 6, 5)
     );
     assert_eq!(paper.dagger.learning_rate, 1e-4);
     assert_eq!(paper.dagger.weight_decay, 1e-3);
     let shipped = DistillConfig::shipped();
     assert_eq!(
-        (shipped.nav_act.obs_frames, shipped.nav_act.chunk, shipped.nav_act.history),
+        (
+            shipped.nav_act.obs_frames,
+            shipped.nav_act.chunk,
+            shipped.nav_act.history
+        ),
         (4, 6, 5)
     );
 }

@@ -300,12 +300,38 @@ fn a_missing_checkpoint_is_a_user_error() {
 }
 
 #[test]
-fn the_shipped_expert_is_the_default_policy_and_drives() {
+fn the_shipped_nav_act_is_the_default_policy_and_drives_from_rays() {
+    let dir = std::env::temp_dir().join(format!("xnav-eval-nav-act-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("xnav.json").to_string_lossy().into_owned();
+    let (code, out, err) = xnav(&[
+        "eval", "--robot", "jackal", "--trials", "20", "--rays", "fast", "--json", &json,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("xnav on jackal: 20 trials"), "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["settings"]["rays"][0], "fast");
+    // When it was shipped these 20 trials gave SR 0.75 (README has 1000); they must not fall
+    // to chance.
+    assert!(doc["results"][0]["sr"].as_f64().unwrap() >= 0.6, "{out}");
+}
+
+#[test]
+fn the_shipped_expert_drives() {
     let dir = std::env::temp_dir().join(format!("xnav-eval-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let json = dir.join("expert.json").to_string_lossy().into_owned();
     let (code, out, err) = xnav(&[
-        "eval", "--robot", "jackal", "--trials", "20", "--json", &json,
+        "eval",
+        "--robot",
+        "jackal",
+        "--policy",
+        "wheel-expert",
+        "--trials",
+        "20",
+        "--json",
+        &json,
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("wheel-expert on jackal: 20 trials"), "{out}");

@@ -1,4 +1,4 @@
-//! `xnav eval --robot jackal,dingo --policy wheel-expert,dwa [--trials N] [--json FILE]
+//! `xnav eval --robot jackal,dingo --policy xnav,wheel-expert,dwa [--trials N] [--json FILE]
 //! [--plot FILE.png]`
 
 use super::{wheel_config, ConfigArg};
@@ -25,11 +25,12 @@ pub struct Args {
     /// The URDF robot's limits and camera mount (the schema of assets/robots/*.toml).
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
-    /// Policies, comma-separated: `wheel-expert` (the shipped PPO expert, compiled in), `dwa`
-    /// (the classical baseline), or a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
+    /// Policies, comma-separated: `xnav` (the shipped Nav-ACT, distilled here and compiled in),
+    /// `wheel-expert` (the shipped PPO expert, compiled in), `dwa` (the classical baseline), or
+    /// a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
     /// an expert or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
     /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
-    #[arg(long, value_delimiter = ',', default_value = "wheel-expert")]
+    #[arg(long, value_delimiter = ',', default_value = "xnav")]
     policy: Vec<String>,
     /// DWA weights and sampling (default: the shipped configs/dwa.toml).
     #[arg(long, value_name = "TOML")]
@@ -164,8 +165,12 @@ fn load_policy(
     if name == "dwa" {
         return Ok(Box::new(Dwa::new(dwa_cfg.clone())));
     }
-    if name != SHIPPED && is_nav_act(Path::new(name)) {
-        let mut policy = NavActPolicy::load(Path::new(name))?;
+    if name == nav_act::SHIPPED || (name != SHIPPED && is_nav_act(Path::new(name))) {
+        let mut policy = if name == nav_act::SHIPPED {
+            NavActPolicy::shipped()?
+        } else {
+            NavActPolicy::load(Path::new(name))?
+        };
         if let Some(mode) = inference {
             policy.mode = mode;
         }

@@ -17,6 +17,12 @@ use std::path::Path;
 /// The format tag of a Nav-ACT checkpoint's metadata.
 pub const FORMAT: &str = "xnav-nav-act/1";
 
+/// The name of the shipped general policy, compiled into the binary from
+/// `assets/policies/xnav.*` so that `--policy xnav` works from anywhere.
+pub const SHIPPED: &str = "xnav";
+const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/policies/xnav.safetensors");
+const SHIPPED_META: &str = include_str!("../../assets/policies/xnav.json");
+
 /// What sits beside Nav-ACT's weights (`NAME.json` beside `NAME.safetensors`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct NavActMeta {
@@ -64,6 +70,21 @@ impl NavActPolicy {
     pub fn load(path: &Path) -> Result<Self> {
         let (meta, meta_path, name) = load_meta::<NavActMeta>(path)?;
         Self::from_parts(meta, path, None, &meta_path, name)
+    }
+
+    /// The shipped general policy (`--policy xnav`).
+    pub fn shipped() -> Result<Self> {
+        let path = Path::new("assets/policies/xnav.safetensors");
+        let meta_path = path.with_extension("json");
+        let meta: NavActMeta = serde_json::from_str(SHIPPED_META)
+            .map_err(|e| Error::config(&meta_path, format!("not a checkpoint's metadata: {e}")))?;
+        Self::from_parts(
+            meta,
+            path,
+            Some(SHIPPED_WEIGHTS),
+            &meta_path,
+            SHIPPED.into(),
+        )
     }
 
     /// Builds the policy from its metadata and the weights at `path` (or `bytes`).
