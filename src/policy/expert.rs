@@ -6,7 +6,7 @@ use crate::config::WheelConfig;
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
-use crate::run::checkpoint::{load_meta, load_weights};
+use crate::run::checkpoint::{load_meta, load_weights, parse_meta};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -60,8 +60,7 @@ impl Expert {
     pub fn shipped() -> Result<Self> {
         let path = Path::new("assets/policies/wheel_expert.safetensors");
         let meta_path = path.with_extension("json");
-        let meta: ExpertMeta = serde_json::from_str(SHIPPED_META)
-            .map_err(|e| Error::config(&meta_path, format!("not a checkpoint's metadata: {e}")))?;
+        let meta: ExpertMeta = parse_meta(SHIPPED_META, &meta_path)?;
         Self::from_parts(
             meta,
             path,

@@ -9,7 +9,7 @@ use crate::config::{DistillConfig, InferenceMode};
 use crate::error::{Error, Result};
 use crate::nn::{device, values, NavAct, Normalizer};
 use crate::obs::{SensorLayout, UnifiedLayout, UNIFIED_ACTION};
-use crate::run::checkpoint::{load_meta, load_weights};
+use crate::run::checkpoint::{load_meta, load_weights, parse_meta};
 use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -76,8 +76,7 @@ impl NavActPolicy {
     pub fn shipped() -> Result<Self> {
         let path = Path::new("assets/policies/xnav.safetensors");
         let meta_path = path.with_extension("json");
-        let meta: NavActMeta = serde_json::from_str(SHIPPED_META)
-            .map_err(|e| Error::config(&meta_path, format!("not a checkpoint's metadata: {e}")))?;
+        let meta: NavActMeta = parse_meta(SHIPPED_META, &meta_path)?;
         Self::from_parts(
             meta,
             path,

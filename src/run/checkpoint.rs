@@ -42,7 +42,12 @@ pub fn save_json<T: Serialize>(value: &T, path: &Path) -> Result<()> {
 pub fn load_json<T: DeserializeOwned>(path: &Path) -> Result<T> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::config(path, format!("cannot read the file: {e}")))?;
-    serde_json::from_str(&text)
+    parse_meta(&text, path)
+}
+
+/// Checkpoint metadata from its text (a file's, or one compiled in); `path` names it in messages.
+pub fn parse_meta<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+    serde_json::from_str(text)
         .map_err(|e| Error::config(path, format!("not a checkpoint's metadata: {e}")))
 }
 
