@@ -5,6 +5,7 @@
 mod check;
 mod distill;
 mod dwa;
+mod quadruped;
 mod robot;
 mod train;
 mod wheel;
@@ -12,6 +13,7 @@ mod wheel;
 pub use check::Check;
 pub use distill::*;
 pub use dwa::DwaConfig;
+pub use quadruped::*;
 pub use robot::*;
 pub use train::*;
 pub use wheel::*;

@@ -45,6 +45,36 @@ pub struct NativeCamera {
     pub max_range: f32,
 }
 
+/// A quadruped's sidecar TOML: what its URDF does not hold.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadrupedSidecar {
+    pub layout: crate::embodiment::LegLayout,
+    /// Joint angles FL, FR, RL, RR × (hip, thigh, calf), rad.
+    pub default_pose: [f32; 12],
+    pub kp: f32,
+    pub kd: f32,
+    pub action_scale: f32,
+    /// The simulated front depth camera, in the base frame (origin at the base link).
+    pub camera: MountConfig,
+}
+
+impl Validate for QuadrupedSidecar {
+    fn validate(&self, c: &mut Check) {
+        for (i, &q) in self.default_pose.iter().enumerate() {
+            c.within(&format!("default_pose[{i}]"), q, -6.3, 6.3);
+        }
+        c.within("kp", self.kp, 0.1, 2000.0);
+        c.within("kd", self.kd, 0.0, 200.0);
+        c.within("action_scale", self.action_scale, 0.01, 2.0);
+        let m = &self.camera;
+        c.within("camera.x", m.x, -5.0, 5.0);
+        c.within("camera.y", m.y, -5.0, 5.0);
+        c.within("camera.z", m.z, -2.0, 5.0);
+        c.within("camera.pitch_deg", m.pitch_deg, -45.0, 90.0);
+    }
+}
+
 impl RobotConfig {
     /// Limits and mount for a URDF given without a sidecar: a cautious 1 m/s robot with the
     /// simulated camera on top of its front edge (`length`, `height` of its footprint).

@@ -164,54 +164,7 @@ impl Validate for WheelConfig {
         c.within("env.physics_substeps", e.physics_substeps, 1, 16);
 
         let t = &self.terrain;
-        c.within("terrain.rows", t.rows, 1, 64);
-        c.within("terrain.cols", t.cols, 1, 256);
-        c.within("terrain.subfield_size", t.subfield_size, 4.0, 50.0);
-        c.within("terrain.cell", t.cell, 0.01, 0.2);
-        c.within("terrain.start_radius", t.start_radius, 0.3, 5.0);
-        c.within("terrain.clearance", t.clearance, 0.05, 2.0);
-        c.holds(
-            "terrain.initial_level_max",
-            t.initial_level_max < t.rows,
-            &format!(
-                "{} is not a level: allowed 0 ..= {} (terrain.rows - 1)",
-                t.initial_level_max,
-                t.rows.saturating_sub(1)
-            ),
-        );
-        c.holds(
-            "terrain.start_radius",
-            2.0 * t.start_radius < t.subfield_size,
-            "the start zone must fit inside the subfield",
-        );
-        let o = &t.obstacles;
-        c.range("terrain.obstacles.count", o.count, 0, 400);
-        c.range("terrain.obstacles.size_easy", o.size_easy, 0.05, 5.0);
-        c.range("terrain.obstacles.size_hard", o.size_hard, 0.05, 5.0);
-        c.range("terrain.obstacles.height", o.height, 0.05, 5.0);
-        c.within("terrain.obstacles.box_weight", o.box_weight, 0.0, f32::MAX);
-        c.within(
-            "terrain.obstacles.pyramid_weight",
-            o.pyramid_weight,
-            0.0,
-            f32::MAX,
-        );
-        c.within(
-            "terrain.obstacles.cylinder_weight",
-            o.cylinder_weight,
-            0.0,
-            f32::MAX,
-        );
-        c.holds(
-            "terrain.obstacles",
-            o.count[1] == 0 || o.box_weight + o.pyramid_weight + o.cylinder_weight > 0.0,
-            "box_weight, pyramid_weight and cylinder_weight cannot all be 0",
-        );
-        c.holds(
-            "terrain.obstacles.height",
-            o.height[0] > self.sensors.ground_threshold,
-            "the lowest obstacle must be taller than sensors.ground_threshold",
-        );
+        t.check(c, self.sensors.ground_threshold);
 
         let b = &self.embodiment;
         c.range("embodiment.mass", b.mass, 0.1, 500.0);
@@ -273,5 +226,59 @@ impl Validate for WheelConfig {
         self.policy.check(c);
         self.ppo.check(c);
         self.train.check(c);
+    }
+}
+
+impl TerrainConfig {
+    /// Range checks of `[terrain]`; obstacles must be taller than `ground_threshold`.
+    pub fn check(&self, c: &mut Check, ground_threshold: f32) {
+        c.within("terrain.rows", self.rows, 1, 64);
+        c.within("terrain.cols", self.cols, 1, 256);
+        c.within("terrain.subfield_size", self.subfield_size, 4.0, 50.0);
+        c.within("terrain.cell", self.cell, 0.01, 0.2);
+        c.within("terrain.start_radius", self.start_radius, 0.3, 5.0);
+        c.within("terrain.clearance", self.clearance, 0.05, 2.0);
+        c.holds(
+            "terrain.initial_level_max",
+            self.initial_level_max < self.rows,
+            &format!(
+                "{} is not a level: allowed 0 ..= {} (terrain.rows - 1)",
+                self.initial_level_max,
+                self.rows.saturating_sub(1)
+            ),
+        );
+        c.holds(
+            "terrain.start_radius",
+            2.0 * self.start_radius < self.subfield_size,
+            "the start zone must fit inside the subfield",
+        );
+        let o = &self.obstacles;
+        c.range("terrain.obstacles.count", o.count, 0, 400);
+        c.range("terrain.obstacles.size_easy", o.size_easy, 0.05, 5.0);
+        c.range("terrain.obstacles.size_hard", o.size_hard, 0.05, 5.0);
+        c.range("terrain.obstacles.height", o.height, 0.05, 5.0);
+        c.within("terrain.obstacles.box_weight", o.box_weight, 0.0, f32::MAX);
+        c.within(
+            "terrain.obstacles.pyramid_weight",
+            o.pyramid_weight,
+            0.0,
+            f32::MAX,
+        );
+        c.within(
+            "terrain.obstacles.cylinder_weight",
+            o.cylinder_weight,
+            0.0,
+            f32::MAX,
+        );
+        c.holds(
+            "terrain.obstacles",
+            o.count[1] == 0 || o.box_weight + o.pyramid_weight + o.cylinder_weight > 0.0,
+            "box_weight, pyramid_weight and cylinder_weight cannot all be 0",
+        );
+        c.holds(
+            "terrain.obstacles.height",
+            o.height[0] > ground_threshold,
+            "the lowest obstacle must be taller than sensors.ground_threshold",
+        );
     }
 }

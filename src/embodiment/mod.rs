@@ -1,11 +1,22 @@
 //! Robot bodies: their parameter types, the random samplers of the training distribution, URDF
 //! import, and the registry of named robots.
 
+mod genloco;
 mod named;
+mod quadruped;
+mod quadruped_urdf;
 mod urdf;
 mod wheeled;
 
-pub use named::{from_urdf, named, names, NamedRobot, RANDOM_WHEELED};
+pub use genloco::sample as sample_quadruped;
+pub use named::{
+    from_urdf, named, named_quadruped, names, quadruped_names, NamedQuadruped, NamedRobot,
+    RANDOM_WHEELED,
+};
+pub use quadruped::{
+    is_front, side, stance_angles, Inertial, Leg, LegLayout, QuadrupedBody, JOINTS, LEGS,
+};
+pub use quadruped_urdf::quadruped_from_urdf;
 pub use urdf::UrdfBody;
 pub use wheeled::{WheeledBody, WheeledShape};
 

@@ -1,9 +1,10 @@
 //! The named robots: each a URDF the project wrote from `../shared/robot-facts/`, and a TOML
 //! beside it with what URDF does not hold. Both are compiled into the binary.
 
+use super::quadruped_urdf::quadruped_from_urdf;
 use super::urdf::UrdfBody;
-use super::WheeledBody;
-use crate::config::RobotConfig;
+use super::{QuadrupedBody, WheeledBody};
+use crate::config::{MountConfig, QuadrupedSidecar, RobotConfig};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -40,6 +41,55 @@ const ROBOTS: [(&str, &str, &str); 4] = [
         include_str!("../../assets/robots/turtlebot2.toml"),
     ),
 ];
+
+/// A named quadruped: its body and where its simulated camera sits.
+#[derive(Clone, Debug)]
+pub struct NamedQuadruped {
+    pub name: String,
+    pub body: QuadrupedBody,
+    pub camera: MountConfig,
+}
+
+const QUADRUPEDS: [(&str, &str, &str); 3] = [
+    (
+        "go2",
+        include_str!("../../assets/robots/go2.urdf"),
+        include_str!("../../assets/robots/go2.toml"),
+    ),
+    (
+        "a1",
+        include_str!("../../assets/robots/a1.urdf"),
+        include_str!("../../assets/robots/a1.toml"),
+    ),
+    (
+        "anymal_b",
+        include_str!("../../assets/robots/anymal_b.urdf"),
+        include_str!("../../assets/robots/anymal_b.toml"),
+    ),
+];
+
+/// The named quadrupeds.
+pub fn quadruped_names() -> Vec<&'static str> {
+    QUADRUPEDS.iter().map(|r| r.0).collect()
+}
+
+/// A named quadruped, built from its URDF through the same body type as the random ones.
+pub fn named_quadruped(name: &str) -> Result<NamedQuadruped> {
+    let Some(&(name, urdf, toml)) = QUADRUPEDS.iter().find(|r| r.0 == name) else {
+        return Err(Error::Robot {
+            source_name: format!("--robot {name}"),
+            message: format!("unknown quadruped; known: {}", quadruped_names().join(", ")),
+        });
+    };
+    let sidecar: QuadrupedSidecar =
+        crate::config::parse(toml, Path::new(&format!("assets/robots/{name}.toml")))?;
+    let body = quadruped_from_urdf(urdf, &format!("assets/robots/{name}.urdf"), &sidecar)?;
+    Ok(NamedQuadruped {
+        name: name.to_string(),
+        body,
+        camera: sidecar.camera,
+    })
+}
 
 /// The names `--robot` takes.
 pub fn names() -> Vec<&'static str> {

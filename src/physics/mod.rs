@@ -2,7 +2,11 @@
 //! the subfield it drives on.
 
 mod drive;
+mod ground;
+mod quadruped;
 mod world;
 
 pub use drive::{DiffDrive, DriveState, Wrench, G};
+pub use ground::ground_colliders;
+pub use quadruped::{Dynamics, JointState, QuadrupedSim};
 pub use world::WheeledSim;

@@ -23,6 +23,16 @@ fn groups(member: Group, filter: Group) -> InteractionGroups {
     InteractionGroups::new(member, filter, InteractionTestMode::And)
 }
 
+/// A robot's colliders: they touch the ground and the obstacles.
+pub(super) fn body_groups() -> InteractionGroups {
+    groups(BODY, OBSTACLE)
+}
+
+/// Ground and obstacle colliders: they touch robots.
+pub(super) fn ground_groups() -> InteractionGroups {
+    groups(OBSTACLE, BODY)
+}
+
 /// The rapier collider of an obstacle: the same shape that `terrain` rasterises.
 pub fn obstacle_collider(o: &Obstacle) -> Collider {
     let yaw = Vector::new(0.0, 0.0, o.yaw);
@@ -49,7 +59,7 @@ pub fn obstacle_collider(o: &Obstacle) -> Collider {
     };
     builder
         .friction(0.6)
-        .collision_groups(groups(OBSTACLE, BODY))
+        .collision_groups(ground_groups())
         .build()
 }
 

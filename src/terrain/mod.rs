@@ -6,6 +6,7 @@
 mod edt;
 mod generate;
 mod grid_path;
+mod hard;
 mod obstacle;
 mod raster;
 mod reach;
@@ -13,6 +14,7 @@ mod reach;
 pub use edt::squared_edt;
 pub use generate::difficulty;
 pub use grid_path::grid_astar;
+pub use hard::{HardField, HardGrid};
 pub use obstacle::{Obstacle, ObstacleShape};
 pub use raster::Raster;
 

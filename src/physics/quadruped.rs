@@ -1,0 +1,325 @@
+//! One quadruped in its own rapier world: a multibody of the base (a free root) and four
+//! hip–thigh–calf chains in reduced coordinates, contact spheres for feet, a box for the base.
+//!
+//! Each joint is a force-based rapier motor, τ = Kp(a − q) − Kd q̇ solved implicitly in every
+//! solver substep (paper eq. 2; MuJoCo's `<position>` actuator), its force capped by a DC-motor
+//! torque–speed line: the full limit when braking, falling to zero at the velocity limit when
+//! driving (Isaac Lab's `DCMotor`).
+
+use super::world::body_groups;
+use crate::config::{QuadEnvConfig, SubstepMode};
+use crate::embodiment::{QuadrupedBody, JOINTS, LEGS};
+use rapier3d::prelude::*;
+use std::sync::Arc;
+
+/// Armature of each joint (rotor inertia reflected through the gearbox), kg·m² (MuJoCo
+/// menagerie's Go2 and A1), and its passive damping, N·m·s/rad (Go2 URDF).
+const ARMATURE: f32 = 0.01;
+const JOINT_DAMPING: f32 = 0.01;
+/// A base faster than this, m/s or rad/s, has blown up.
+const MAX_LIN_VEL: f32 = 30.0;
+const MAX_ANG_VEL: f32 = 100.0;
+
+/// The per-episode randomisation a world is built with.
+#[derive(Clone, Copy, Debug)]
+pub struct Dynamics {
+    pub friction: f32,
+    pub added_mass: f32,
+    pub gain_factor: f32,
+}
+
+impl Default for Dynamics {
+    fn default() -> Self {
+        Dynamics {
+            friction: 1.0,
+            added_mass: 0.0,
+            gain_factor: 1.0,
+        }
+    }
+}
+
+/// Joint angles and velocities, leg-major.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct JointState {
+    pub q: [f32; JOINTS],
+    pub qd: [f32; JOINTS],
+}
+
+/// One environment's quadruped physics.
+pub struct QuadrupedSim {
+    world: PhysicsWorld,
+    base: RigidBodyHandle,
+    /// The first hip's joint: the handle by which rapier finds the multibody.
+    first_joint: MultibodyJointHandle,
+    feet: [ColliderHandle; LEGS],
+    body: Arc<QuadrupedBody>,
+    kp: f32,
+    kd: f32,
+    mode: SubstepMode,
+    substeps: usize,
+}
+
+impl QuadrupedSim {
+    /// A world holding `ground` (colliders from `physics::ground_colliders`) and `body` with
+    /// its base at `pose` and its joints at `q`, at rest.
+    pub fn new(
+        body: Arc<QuadrupedBody>,
+        ground: &[Collider],
+        env: &QuadEnvConfig,
+        dynamics: Dynamics,
+        pose: Pose,
+        q: &[f32; JOINTS],
+    ) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -super::G);
+        let p = &mut world.integration_parameters;
+        match env.substep_mode {
+            SubstepMode::Steps => {
+                p.dt = env.control_dt / env.physics_substeps as f32;
+                p.num_solver_iterations = env.solver_iterations;
+            }
+            SubstepMode::Solver => {
+                p.dt = env.control_dt;
+                p.num_solver_iterations = env.physics_substeps * env.solver_iterations;
+            }
+        }
+        p.num_internal_pgs_iterations = env.internal_pgs_iterations;
+        for c in ground {
+            world.insert_collider(c.clone(), None);
+        }
+        let link = |world: &mut PhysicsWorld, i: &crate::embodiment::Inertial, at: Pose| {
+            let props = MassProperties::new(i.com, i.mass, i.inertia);
+            world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .pose(at)
+                    .additional_mass_properties(props)
+                    .can_sleep(false),
+            )
+        };
+        let mut base_inertial = body.base;
+        base_inertial.inertia *= (body.base.mass + dynamics.added_mass) / body.base.mass;
+        base_inertial.mass += dynamics.added_mass;
+        let base = link(&mut world, &base_inertial, pose);
+        let base_box = ColliderBuilder::cuboid(
+            0.5 * body.base_size.x,
+            0.5 * body.base_size.y,
+            0.5 * body.base_size.z,
+        )
+        .translation(body.base_center)
+        .density(0.0)
+        .friction(0.5)
+        .collision_groups(body_groups())
+        .build();
+        world.insert_collider(base_box, Some(base));
+
+        let (kp, kd) = (
+            body.kp * dynamics.gain_factor,
+            body.kd * dynamics.gain_factor,
+        );
+        let mut first_joint = None;
+        let mut feet = Vec::with_capacity(LEGS);
+        for (i, leg) in body.legs.iter().enumerate() {
+            let zero = leg.chain([0.0; 3]).0;
+            let offsets = [leg.hip, leg.thigh, leg.knee];
+            let axes = [Vector::X, Vector::Y, Vector::Y];
+            let mut parent = base;
+            for k in 0..3 {
+                let at = pose * Pose::from_translation(zero[k]);
+                let child = link(&mut world, &leg.links[k], at);
+                let j = 3 * i + k;
+                let joint = RevoluteJointBuilder::new(axes[k])
+                    .local_anchor1(offsets[k])
+                    .local_anchor2(Vector::ZERO)
+                    .limits(body.limits[j])
+                    .motor_model(MotorModel::ForceBased)
+                    .motor_position(q[j], kp, kd)
+                    .motor_max_force(body.torque_limit[j])
+                    .contacts_enabled(false);
+                let h = world
+                    .insert_multibody_joint(parent, child, joint)
+                    .expect("a leg chain is a tree");
+                first_joint.get_or_insert(h);
+                parent = child;
+            }
+            let foot = ColliderBuilder::ball(body.foot_radius)
+                .translation(leg.foot)
+                .density(0.0)
+                .friction(dynamics.friction)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(body_groups())
+                .build();
+            feet.push(world.insert_collider(foot, Some(parent)));
+        }
+        let mut sim = QuadrupedSim {
+            world,
+            base,
+            first_joint: first_joint.expect("a body has legs"),
+            feet: feet.try_into().expect("4 feet"),
+            body,
+            kp,
+            kd,
+            mode: env.substep_mode,
+            substeps: env.physics_substeps,
+        };
+        sim.set_joint_damping();
+        sim.set_pose(pose, q);
+        sim
+    }
+
+    fn set_joint_damping(&mut self) {
+        let mb = self.multibody_mut();
+        let n = mb.ndofs();
+        // The free root (6 dofs) is undamped; every joint gets the same small damping.
+        for k in 0..n {
+            let joint = k >= 6;
+            mb.damping_mut()[k] = if joint { JOINT_DAMPING } else { 0.0 };
+            mb.armature_mut()[k] = if joint { ARMATURE } else { 0.0 };
+        }
+    }
+
+    fn multibody(&self) -> &Multibody {
+        self.world
+            .multibody_joints
+            .get(self.first_joint)
+            .expect("the body's multibody exists")
+            .0
+    }
+
+    fn multibody_mut(&mut self) -> &mut Multibody {
+        self.world
+            .multibody_joints
+            .get_mut(self.first_joint)
+            .expect("the body's multibody exists")
+            .0
+    }
+
+    /// Puts the base at `pose` and the joints at `q`, everything at rest.
+    pub fn set_pose(&mut self, pose: Pose, q: &[f32; JOINTS]) {
+        let now = self.joint_state().q;
+        let w = &mut self.world;
+        w.bodies[self.base].set_position(pose, true);
+        let (mb, _) = w
+            .multibody_joints
+            .get_mut(self.first_joint)
+            .expect("the body's multibody exists");
+        let mut delta = vec![0.0; mb.ndofs()];
+        for j in 0..JOINTS {
+            let link = mb
+                .link(j + 1)
+                .expect("links follow the root in insertion order");
+            delta[link.assembly_id()] = q[j] - now[j];
+        }
+        mb.apply_displacements(&delta);
+        mb.generalized_velocity_mut().fill(0.0);
+        mb.forward_kinematics(&w.bodies, true);
+        mb.update_rigid_bodies(&mut w.bodies, false);
+        let rb = &mut w.bodies[self.base];
+        rb.set_linvel(Vector::ZERO, true);
+        rb.set_angvel(Vector::ZERO, true);
+        // No `detect_collisions` here: before a multibody's first step it leaves the bodies
+        // out of rapier's active islands, and they never move (rapier 0.36.1).
+    }
+
+    /// One control step toward the joint targets `a`: the physics substeps of the config.
+    pub fn step(&mut self, a: &[f32; JOINTS]) {
+        let state = self.joint_state();
+        let (kp, kd, body) = (self.kp, self.kd, self.body.clone());
+        let mb = self.multibody_mut();
+        for (j, &target) in a.iter().enumerate() {
+            let (q, qd) = (state.q[j], state.qd[j]);
+            let tau = kp * (target - q) - kd * qd;
+            let limit = body.torque_limit[j];
+            let cap = if tau * qd > 0.0 {
+                limit * (1.0 - qd.abs() / body.velocity_limit[j]).clamp(0.0, 1.0)
+            } else {
+                limit
+            };
+            let link = mb.link_mut(j + 1).expect("12 links");
+            link.joint
+                .data
+                .set_motor_position(JointAxis::AngX, target, kp, kd)
+                .set_motor_max_force(JointAxis::AngX, cap);
+        }
+        let n = match self.mode {
+            SubstepMode::Steps => self.substeps,
+            SubstepMode::Solver => 1,
+        };
+        for _ in 0..n {
+            self.world.step();
+        }
+    }
+
+    /// Joint angles and velocities now.
+    pub fn joint_state(&self) -> JointState {
+        let mb = self.multibody();
+        let mut s = JointState::default();
+        for j in 0..JOINTS {
+            let link = mb.link(j + 1).expect("12 links");
+            s.q[j] = link.joint().coords()[3];
+            s.qd[j] = mb.joint_velocity(link)[0];
+        }
+        s
+    }
+
+    /// The base's pose in the world.
+    pub fn base_pose(&self) -> Pose {
+        *self.world.bodies[self.base].position()
+    }
+
+    /// The base's linear and angular velocity in the world frame.
+    pub fn base_velocity(&self) -> (Vector, Vector) {
+        let rb = &self.world.bodies[self.base];
+        (rb.linvel(), rb.angvel())
+    }
+
+    /// Adds `dv` to the base's velocity (a push, legged_gym's `_push_robots`).
+    pub fn push(&mut self, dv: Vector) {
+        let mb = self.multibody_mut();
+        let mut v = mb.generalized_velocity_mut();
+        // The root's generalized velocity is its linear velocity, then its angular velocity.
+        v[0] += dv.x;
+        v[1] += dv.y;
+        v[2] += dv.z;
+    }
+
+    /// Whether the state has blown up: a non-finite number, a runaway velocity, or the base
+    /// more than 0.5 m below `ground_z` (through the ground).
+    pub fn blown_up(&self, ground_z: f32) -> bool {
+        let p = self.base_pose().translation;
+        let (v, w) = self.base_velocity();
+        let s = self.joint_state();
+        !(p.is_finite() && v.is_finite() && w.is_finite())
+            || s.q.iter().chain(&s.qd).any(|x| !x.is_finite())
+            || v.length() > MAX_LIN_VEL
+            || w.length() > MAX_ANG_VEL
+            || p.z < ground_z - 0.5
+    }
+
+    /// Whether foot `leg` touches anything now.
+    pub fn foot_contact(&self, leg: usize) -> bool {
+        self.world
+            .narrow_phase
+            .contact_pairs_with(self.feet[leg])
+            .any(|p| p.has_any_active_contact())
+    }
+
+    /// Foot `leg`'s centre in the world.
+    pub fn foot_position(&self, leg: usize) -> Vector {
+        self.world.colliders[self.feet[leg]].translation()
+    }
+
+    /// The body this world moves.
+    pub fn body(&self) -> &QuadrupedBody {
+        &self.body
+    }
+
+    /// The rapier world, for sensors that raycast it.
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The base's rigid-body handle (sensors exclude the robot from their rays).
+    pub fn base_handle(&self) -> RigidBodyHandle {
+        self.base
+    }
+}
