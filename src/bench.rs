@@ -1,23 +1,32 @@
-//! `xnav bench sim`: env-steps per second of the vectorised environment; `xnav bench learner`:
+//! `xnav bench sim`: env-steps per second of the vectorised environments (wheeled, or
+//! quadrupeds on flat or rough ground); `xnav bench learner`:
 //! samples per second of one PPO epoch at the configured network sizes. Each reports the
 //! settings that produced it as one JSON object.
 
-use crate::config::{ActivationKind, SubstepMode, WheelConfig};
-use crate::env::{RaySource, VecEnv};
+use crate::config::{
+    ActivationKind, QuadrupedConfig, SizeClass, SubstepMode, TerrainKind, WheelConfig,
+};
+use crate::embodiment::JOINTS;
+use crate::env::{Bodies, QuadLayout, QuadrupedEnv, RaySource, VecEnv};
+use crate::error::Result;
 use crate::nn::{train_device, ActorCritic};
 use crate::obs::SensorLayout;
 use crate::obs::{ExpertLayout, WHEELED_ACTION};
 use crate::rl::ppo::Ppo;
 use crate::rl::storage::Rollout;
 use crate::sensors::HeightScan;
+use crate::terrain::HardGrid;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// What a simulation benchmark measured.
 #[derive(Debug, Serialize)]
 pub struct SimBench {
     pub bench: &'static str,
+    pub robot: &'static str,
+    pub terrain: &'static str,
     pub envs: usize,
     pub steps: usize,
     pub threads: usize,
@@ -30,6 +39,10 @@ pub struct SimBench {
     pub wall_s: f64,
     pub env_steps: usize,
     pub env_steps_per_s: f64,
+    /// Quadrupeds: episodes that ended in a fall, and worlds that blew up and were reset,
+    /// during the timed steps.
+    pub falls: Option<usize>,
+    pub blowups: Option<usize>,
     /// Peak resident memory of the process, MiB (Linux `VmHWM`).
     pub peak_rss_mib: Option<f64>,
 }
@@ -59,6 +72,8 @@ pub fn sim(cfg: &WheelConfig, steps: usize, rays: RaySource) -> SimBench {
     let wall_s = t1.elapsed().as_secs_f64();
     SimBench {
         bench: "sim",
+        robot: "random-wheeled",
+        terrain: "obstacles",
         envs: n,
         steps,
         threads: rayon::current_num_threads(),
@@ -75,8 +90,79 @@ pub fn sim(cfg: &WheelConfig, steps: usize, rays: RaySource) -> SimBench {
         wall_s,
         env_steps: n * steps,
         env_steps_per_s: (n * steps) as f64 / wall_s,
+        falls: None,
+        blowups: None,
         peak_rss_mib: peak_rss_mib(),
     }
+}
+
+/// Actions that trot in place from each env's gait clock: thigh and calf swing ±0.6 action
+/// units in the clock's phase, so feet lift, land and slip as in training.
+pub fn trot_actions(layout: &QuadLayout, obs: &[f32], actions: &mut [f32]) {
+    for (row, a) in obs.chunks(layout.len).zip(actions.chunks_mut(JOINTS)) {
+        for (leg, &s) in row[layout.gait.clone()].iter().enumerate() {
+            a[3 * leg] = 0.0;
+            a[3 * leg + 1] = 0.6 * s;
+            a[3 * leg + 2] = -0.6 * s;
+        }
+    }
+}
+
+/// Builds `cfg.env.num_envs` quadruped envs of the configured size class on subfields of
+/// `kind` (one per level) and times `steps` control steps of all of them, trotting.
+pub fn quadruped_sim(
+    cfg: &QuadrupedConfig,
+    kind: TerrainKind,
+    steps: usize,
+    rays: bool,
+) -> Result<SimBench> {
+    let t0 = Instant::now();
+    let grid = Arc::new(HardGrid::of_kind(&cfg.terrain, &cfg.hard_terrain, kind));
+    let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
+    let mut env = QuadrupedEnv::new(cfg, grid, bodies, rays)?;
+    let build_s = t0.elapsed().as_secs_f64();
+    let n = env.num_envs();
+    let mut actions = vec![0.0f32; JOINTS * n];
+    let before = env.blowups();
+    let mut falls = 0;
+    let t1 = Instant::now();
+    for _ in 0..steps {
+        trot_actions(env.layout(), env.obs(), &mut actions);
+        env.step(&actions);
+        falls += env.infos().iter().filter(|i| i.fell).count();
+    }
+    let wall_s = t1.elapsed().as_secs_f64();
+    Ok(SimBench {
+        bench: "sim",
+        robot: match cfg.bodies.class {
+            SizeClass::Small => "random-quadruped-small",
+            SizeClass::Large => "random-quadruped-large",
+        },
+        terrain: match kind {
+            TerrainKind::Flat => "flat",
+            TerrainKind::Rough => "rough",
+            TerrainKind::Obstacles => "obstacles",
+            TerrainKind::StairsUp => "stairs_up",
+            TerrainKind::StairsDown => "stairs_down",
+            TerrainKind::Blocks => "blocks",
+            TerrainKind::RoughObstacles => "rough_obstacles",
+        },
+        envs: n,
+        steps,
+        threads: rayon::current_num_threads(),
+        rays: if rays { "fast" } else { "off" },
+        control_dt: cfg.env.control_dt,
+        physics_substeps: cfg.env.physics_substeps,
+        substep_mode: cfg.env.substep_mode,
+        height_scan_points: env.layout().height_scan.len(),
+        build_s,
+        wall_s,
+        env_steps: n * steps,
+        env_steps_per_s: (n * steps) as f64 / wall_s,
+        falls: Some(falls),
+        blowups: Some(env.blowups() - before),
+        peak_rss_mib: peak_rss_mib(),
+    })
 }
 
 /// What a learner benchmark measured.

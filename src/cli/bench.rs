@@ -1,12 +1,16 @@
-//! `xnav bench sim --envs N --steps K [--camera] [--json]`
+//! `xnav bench sim [--robot wheeled|quadruped] [--terrain flat|rough] --envs N --steps K
+//! [--camera] [--json]`, `xnav bench learner`
 
 use super::{wheel_config, ConfigArg};
+use xnav::config::{QuadrupedConfig, TerrainKind};
 use xnav::env::RaySource;
 
 #[derive(clap::Subcommand)]
 pub enum Bench {
     /// Control steps per second of N parallel envs: each a 0.02 s control step of
     /// `physics_substeps` physics substeps, with the height scan and 128 unified rays.
+    /// Wheeled bodies drive to their goals on the obstacle curriculum; quadrupeds trot in
+    /// place from their gait clocks under PD on flat or rough ground.
     Sim(SimArgs),
     /// Samples per second of one PPO epoch (forward, backward, Adam) at the configured
     /// network sizes and rollout size, first untimed, then `--epochs` timed.
@@ -28,10 +32,39 @@ pub struct LearnerArgs {
     json: bool,
 }
 
+/// The bodies `bench sim` steps.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum SimRobot {
+    /// Random wheeled bodies (configs/wheel.toml).
+    Wheeled,
+    /// Random 12-DOF quadrupeds of the configured size class (configs/quadruped.toml).
+    Quadruped,
+}
+
+/// The ground quadrupeds stand on in `bench sim`.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum SimTerrain {
+    /// Level ground (a half-space).
+    Flat,
+    /// The rough heightfield with large elevation changes, one subfield per level.
+    Rough,
+}
+
 #[derive(clap::Args)]
 pub struct SimArgs {
-    #[command(flatten)]
-    config: ConfigArg,
+    /// Configuration file (default: the shipped configs/wheel.toml, or configs/quadruped.toml
+    /// with --robot quadruped).
+    #[arg(long, value_name = "TOML")]
+    config: Option<std::path::PathBuf>,
+    /// Which bodies to step.
+    #[arg(long, value_enum, default_value = "wheeled")]
+    robot: SimRobot,
+    /// The quadrupeds' ground (quadrupeds only).
+    #[arg(long, value_enum)]
+    terrain: Option<SimTerrain>,
+    /// The quadrupeds' size class (default: bodies.class of the configuration).
+    #[arg(long, value_enum)]
+    class: Option<xnav::config::SizeClass>,
     /// Number of parallel envs (overrides env.num_envs).
     #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=65536))]
     envs: u32,
@@ -79,24 +112,61 @@ fn learner(args: LearnerArgs) -> anyhow::Result<()> {
 }
 
 fn sim(args: SimArgs) -> anyhow::Result<()> {
-    let mut cfg = wheel_config(args.config.config.as_deref())?;
-    cfg.env.num_envs = args.envs as usize;
-    let rays = if args.camera {
-        RaySource::Camera
-    } else {
-        RaySource::Fast
+    let r = match args.robot {
+        SimRobot::Wheeled => {
+            if args.terrain.is_some() || args.class.is_some() {
+                anyhow::bail!(xnav::Error::config(
+                    "--terrain",
+                    "--terrain and --class apply to --robot quadruped only"
+                ));
+            }
+            let mut cfg = wheel_config(args.config.as_deref())?;
+            cfg.env.num_envs = args.envs as usize;
+            let rays = if args.camera {
+                RaySource::Camera
+            } else {
+                RaySource::Fast
+            };
+            xnav::bench::sim(&cfg, args.steps as usize, rays)
+        }
+        SimRobot::Quadruped => {
+            if args.camera {
+                anyhow::bail!(xnav::Error::config(
+                    "--camera",
+                    "quadrupeds read the fast rays; --camera applies to --robot wheeled only"
+                ));
+            }
+            let mut cfg: QuadrupedConfig = match args.config.as_deref() {
+                Some(p) => xnav::config::load(p)?,
+                None => QuadrupedConfig::shipped(),
+            };
+            cfg.env.num_envs = args.envs as usize;
+            if let Some(c) = args.class {
+                cfg.bodies.class = c;
+            }
+            let kind = match args.terrain.unwrap_or(SimTerrain::Flat) {
+                SimTerrain::Flat => TerrainKind::Flat,
+                SimTerrain::Rough => TerrainKind::Rough,
+            };
+            xnav::bench::quadruped_sim(&cfg, kind, args.steps as usize, true)?
+        }
     };
-    let r = xnav::bench::sim(&cfg, args.steps as usize, rays);
     if args.json {
         println!("{}", serde_json::to_string(&r)?);
     } else {
         println!(
-            "{} envs × {} steps ({} rays, {} threads): {:.0} env-steps/s, peak memory {:.0} MiB",
+            "{} on {}: {} envs × {} steps ({} rays, {} threads): {:.0} env-steps/s{}, peak memory {:.0} MiB",
+            r.robot,
+            r.terrain,
             r.envs,
             r.steps,
             r.rays,
             r.threads,
             r.env_steps_per_s,
+            match (r.falls, r.blowups) {
+                (Some(f), Some(b)) => format!(", {f} falls, {b} blow-ups"),
+                _ => String::new(),
+            },
             r.peak_rss_mib.unwrap_or(f64::NAN)
         );
     }

@@ -32,10 +32,12 @@ pub struct QuadEnvConfig {
 }
 
 /// Which size class and leg layouts the envs draw their bodies from.
-#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum SizeClass {
+    /// Under 30 kg (the `[small]` ranges).
     Small,
+    /// Over 30 kg (the `[large]` ranges).
     Large,
 }
 

@@ -3,6 +3,7 @@
 //! An env that ends its episode resets itself in the same step, so its row then holds the first
 //! observation of the next episode; `infos` says how the last one ended.
 
+mod quadruped;
 mod slot;
 
 use crate::config::WheelConfig;
@@ -11,6 +12,7 @@ use crate::obs::SensorLayout;
 use crate::sensors::{CameraSpec, HeightScan};
 use crate::task::{Episode, Outcome};
 use crate::terrain::{Subfield, TerrainGrid};
+pub use quadruped::{Bodies, QuadLayout, QuadStepInfo, QuadrupedEnv};
 use rayon::prelude::*;
 use slot::{Context, Slot};
 use std::sync::Arc;

@@ -11,5 +11,5 @@ mod unify;
 pub use camera::{CameraMount, CameraSpec, DepthCamera};
 pub use fast_rays::fast_rays;
 pub use height_scan::HeightScan;
-pub use proprio::wheeled_proprio;
+pub use proprio::{jitter, quadruped_proprio, wheeled_proprio, QuadNoise};
 pub use unify::DepthToRays;
