@@ -52,6 +52,7 @@ pub struct QuadrupedSim {
     /// The first hip's joint: the handle by which rapier finds the multibody.
     first_joint: MultibodyJointHandle,
     feet: [ColliderHandle; LEGS],
+    calves: [RigidBodyHandle; LEGS],
     body: Arc<QuadrupedBody>,
     kp: f32,
     kd: f32,
@@ -118,6 +119,7 @@ impl QuadrupedSim {
         );
         let mut first_joint = None;
         let mut feet = Vec::with_capacity(LEGS);
+        let mut calves = Vec::with_capacity(LEGS);
         for (i, leg) in body.legs.iter().enumerate() {
             let zero = leg.chain([0.0; 3]).0;
             let offsets = [leg.hip, leg.thigh, leg.knee];
@@ -149,12 +151,14 @@ impl QuadrupedSim {
                 .collision_groups(body_groups())
                 .build();
             feet.push(world.insert_collider(foot, Some(parent)));
+            calves.push(parent);
         }
         let mut sim = QuadrupedSim {
             world,
             base,
             first_joint: first_joint.expect("a body has legs"),
             feet: feet.try_into().expect("4 feet"),
+            calves: calves.try_into().expect("4 calves"),
             body,
             kp,
             kd,
@@ -229,7 +233,11 @@ impl QuadrupedSim {
             let (q, qd) = (state.q[j], state.qd[j]);
             let tau = kp * (target - q) - kd * qd;
             let limit = body.torque_limit[j];
-            let cap = if tau * qd > 0.0 {
+            // Rapier reads a motor with zero stiffness and damping as a rigid lock; with no
+            // gains there is no motor, so its force is capped at zero.
+            let cap = if kp <= 0.0 && kd <= 0.0 {
+                0.0
+            } else if tau * qd > 0.0 {
                 limit * (1.0 - qd.abs() / body.velocity_limit[j]).clamp(0.0, 1.0)
             } else {
                 limit
@@ -303,9 +311,10 @@ impl QuadrupedSim {
             .any(|p| p.has_any_active_contact())
     }
 
-    /// Foot `leg`'s centre in the world.
+    /// Foot `leg`'s centre in the world (from its calf, whose pose is current even before
+    /// the first step syncs the colliders).
     pub fn foot_position(&self, leg: usize) -> Vector {
-        self.world.colliders[self.feet[leg]].translation()
+        *self.world.bodies[self.calves[leg]].position() * self.body.legs[leg].foot
     }
 
     /// The body this world moves.

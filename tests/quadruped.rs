@@ -1,0 +1,427 @@
+//! Quadrupeds in the simulator: standing under PD, collapse without it, joint limits, stairs,
+//! knee directions, the heightfield against its raster, blow-ups and determinism.
+
+use rand::SeedableRng;
+use rapier3d::prelude::*;
+use rayon::prelude::*;
+use std::sync::Arc;
+use xnav::config::{QuadrupedConfig, TerrainKind};
+use xnav::embodiment::{
+    named_quadruped, quadruped_from_urdf, sample_quadruped, LegLayout, QuadrupedBody, JOINTS,
+};
+use xnav::env::{Bodies, QuadrupedEnv};
+use xnav::physics::{ground_colliders, Dynamics, QuadrupedSim};
+use xnav::terrain::{HardField, HardGrid};
+
+fn flat(cfg: &QuadrupedConfig) -> Vec<Collider> {
+    let field = HardField::generate(&cfg.terrain, &cfg.hard_terrain, TerrainKind::Flat, 0, 1);
+    ground_colliders(&field)
+}
+
+/// A world with `body` dropped from 1 cm over its standing height at (5, 5) on `ground`,
+/// with gains × `gain`.
+fn drop(body: &QuadrupedBody, ground: &[Collider], gain: f32, z0: f32) -> QuadrupedSim {
+    let cfg = QuadrupedConfig::shipped();
+    let pose = Pose::from_translation(Vector::new(5.0, 5.0, z0 + body.standing_height() + 0.01));
+    let dynamics = Dynamics {
+        gain_factor: gain,
+        ..Dynamics::default()
+    };
+    QuadrupedSim::new(
+        Arc::new(body.clone()),
+        ground,
+        &cfg.env,
+        dynamics,
+        pose,
+        &body.default_pose,
+    )
+}
+
+/// Holds the default pose under PD for 5 s on flat ground: the base must stay upright (tilt
+/// under 25°), its height must vary by at most 2 cm over the last 4 s and stay above 80 % of
+/// the nominal standing height.
+fn stands(body: &QuadrupedBody, ground: &[Collider]) -> Result<(), String> {
+    let mut sim = drop(body, ground, 1.0, 0.0);
+    let h = body.standing_height();
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for k in 0..250 {
+        sim.step(&body.default_pose);
+        let p = sim.base_pose();
+        let up = (p.rotation * Vector::Z).z;
+        if up < 25f32.to_radians().cos() {
+            return Err(format!("tipped at step {k} (up·z {up:.3})"));
+        }
+        if k >= 50 {
+            lo = lo.min(p.translation.z);
+            hi = hi.max(p.translation.z);
+        }
+    }
+    if hi - lo > 0.02 {
+        return Err(format!("base height varied {lo:.3} … {hi:.3} m"));
+    }
+    if lo < 0.8 * h {
+        return Err(format!("sagged to {lo:.3} m of a nominal {h:.3} m"));
+    }
+    Ok(())
+}
+
+#[test]
+fn go2_stands_under_kp_20_kd_half_and_the_other_named_robots_stand() {
+    let cfg = QuadrupedConfig::shipped();
+    let ground = flat(&cfg);
+    let go2 = named_quadruped("go2").unwrap().body;
+    assert_eq!((go2.kp, go2.kd), (20.0, 0.5));
+    for name in ["go2", "a1", "anymal_b"] {
+        let body = named_quadruped(name).unwrap().body;
+        stands(&body, &ground).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn without_gains_go2_collapses() {
+    let cfg = QuadrupedConfig::shipped();
+    let go2 = named_quadruped("go2").unwrap().body;
+    let mut sim = drop(&go2, &flat(&cfg), 0.0, 0.0);
+    for _ in 0..150 {
+        sim.step(&go2.default_pose);
+    }
+    let z = sim.base_pose().translation.z;
+    assert!(
+        z < 0.5 * go2.standing_height(),
+        "base at {z:.3} m with zero gains"
+    );
+}
+
+#[test]
+fn a_thousand_sampled_bodies_of_each_class_and_layout_stand() {
+    let cfg = QuadrupedConfig::shipped();
+    let ground = flat(&cfg);
+    for (class, ranges) in [("small", &cfg.small), ("large", &cfg.large)] {
+        for layout in [LegLayout::Fe, LegLayout::Febk] {
+            let failures: Vec<String> = (0..1000u64)
+                .into_par_iter()
+                .filter_map(|seed| {
+                    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                    let body = sample_quadruped(ranges, layout, &mut rng).unwrap();
+                    let m = body.mass();
+                    let in_class = (ranges.total_mass[0]..=ranges.total_mass[1]).contains(&m);
+                    let check = if in_class {
+                        stands(&body, &ground)
+                    } else {
+                        Err(format!("mass {m:.1} kg outside the class"))
+                    };
+                    check.err().map(|e| format!("seed {seed}: {e}"))
+                })
+                .collect();
+            assert!(
+                failures.is_empty(),
+                "{class} {layout:?}: {} of 1000 fail, e.g. {}",
+                failures.len(),
+                failures[0]
+            );
+        }
+    }
+}
+
+#[test]
+fn joint_limits_hold_against_targets_beyond_them() {
+    let cfg = QuadrupedConfig::shipped();
+    let go2 = named_quadruped("go2").unwrap().body;
+    // Hung high so that only the motors and the limits act.
+    let mut sim = drop(&go2, &flat(&cfg), 1.0, 3.0);
+    let mut target = go2.default_pose;
+    for leg in 0..4 {
+        target[3 * leg] = 2.0; // hip limit ±1.047
+        target[3 * leg + 2] = -3.5; // knee limit −2.72
+    }
+    for _ in 0..15 {
+        sim.step(&target);
+    }
+    let q = sim.joint_state().q;
+    for j in 0..JOINTS {
+        let [lo, hi] = go2.limits[j];
+        assert!(
+            q[j] >= lo - 0.03 && q[j] <= hi + 0.03,
+            "joint {j} at {:.3} outside [{lo:.3}, {hi:.3}]",
+            q[j]
+        );
+    }
+    assert!(
+        (q[0] - go2.limits[0][1]).abs() < 0.05,
+        "hip pressed to its limit: {}",
+        q[0]
+    );
+    assert!(
+        (q[2] - go2.limits[2][0]).abs() < 0.05,
+        "knee pressed to its limit: {}",
+        q[2]
+    );
+}
+
+#[test]
+fn a_body_dropped_on_stairs_rests_on_the_treads() {
+    let cfg = QuadrupedConfig::shipped();
+    let level = 4;
+    let field = HardField::generate(
+        &cfg.terrain,
+        &cfg.hard_terrain,
+        TerrainKind::StairsDown,
+        level,
+        3,
+    );
+    let ground = ground_colliders(&field);
+    let a1 = named_quadruped("a1").unwrap().body;
+    // Over the stairs 1.8 m from the centre, facing along them, from 10 cm over the top tread
+    // under it.
+    let (x, y) = (5.0 + 1.8, 5.0);
+    let top = field.raster.height_at(x, y) + field.raster.height_at(x + 0.25, y);
+    let pose = Pose::from_translation(Vector::new(x, y, top + a1.standing_height() + 0.1));
+    let mut sim = QuadrupedSim::new(
+        Arc::new(a1.clone()),
+        &ground,
+        &cfg.env,
+        Dynamics::default(),
+        pose,
+        &a1.default_pose,
+    );
+    for _ in 0..200 {
+        sim.step(&a1.default_pose);
+    }
+    let (v, _) = sim.base_velocity();
+    assert!(v.length() < 0.05, "still moving at {v:?}");
+    for leg in 0..4 {
+        let f = sim.foot_position(leg);
+        // The highest tread under the foot sphere's footprint.
+        let r = a1.foot_radius;
+        let tread = [(0.0, 0.0), (r, 0.0), (-r, 0.0), (0.0, r), (0.0, -r)]
+            .iter()
+            .map(|(dx, dy)| field.raster.height_at(f.x + dx, f.y + dy))
+            .fold(f32::NEG_INFINITY, f32::max);
+        let bottom = f.z - r;
+        assert!(
+            bottom > tread - 0.015,
+            "foot {leg} sits {:.3} m inside the tread at {tread:.3} m",
+            tread - bottom
+        );
+    }
+}
+
+#[test]
+fn knees_bend_backward_on_fe_bodies_and_forward_on_the_febk_hind_legs() {
+    let cfg = QuadrupedConfig::shipped();
+    let check = |body: &QuadrupedBody, what: &str| {
+        for (i, leg) in body.legs.iter().enumerate() {
+            let q = QuadrupedBody::leg_angles(&body.default_pose, i);
+            let ([_, thigh, knee, foot], _) = leg.chain(q);
+            // Which side of the thigh-to-foot line the knee lies on, in the sagittal plane.
+            let (ax, az) = (foot.x - thigh.x, foot.z - thigh.z);
+            let (bx, bz) = (knee.x - thigh.x, knee.z - thigh.z);
+            let behind = ax * bz - az * bx < 0.0;
+            let backward = body.layout.knee_sign(i) > 0.0;
+            assert_eq!(
+                behind, backward,
+                "{what} leg {i}: knee {knee:?}, foot {foot:?}"
+            );
+        }
+    };
+    check(&named_quadruped("go2").unwrap().body, "go2");
+    check(&named_quadruped("a1").unwrap().body, "a1");
+    check(&named_quadruped("anymal_b").unwrap().body, "anymal_b");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    for layout in [LegLayout::Fe, LegLayout::Febk] {
+        for _ in 0..50 {
+            check(
+                &sample_quadruped(&cfg.small, layout, &mut rng).unwrap(),
+                "sampled",
+            );
+        }
+    }
+    // And rapier builds the same chain: its feet sit where the kinematics put them.
+    let any = named_quadruped("anymal_b").unwrap().body;
+    let sim = drop(&any, &flat(&cfg), 1.0, 3.0);
+    let base = sim.base_pose();
+    for (leg, f) in any.feet(&any.default_pose).iter().enumerate() {
+        let d = (sim.foot_position(leg) - base * *f).length();
+        assert!(d < 1e-4, "foot {leg} is {d} m from its kinematics");
+    }
+}
+
+#[test]
+fn the_heightfield_is_where_its_raster_says() {
+    let cfg = QuadrupedConfig::shipped();
+    for kind in [
+        TerrainKind::Rough,
+        TerrainKind::StairsUp,
+        TerrainKind::Blocks,
+    ] {
+        let field = HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, 6, 11);
+        let mut world = PhysicsWorld::new();
+        for c in ground_colliders(&field) {
+            world.insert_collider(c, None);
+        }
+        world.detect_collisions(&(), &());
+        let qp = world.query_pipeline();
+        let r = &field.raster;
+        // Cell centres are the heightfield's vertices; the rays pass just beside them (parry's
+        // ray cast can slip through a vertex hit dead on).
+        for (i, j) in [(10, 17), (100, 100), (37, 150), (180, 60), (3, 196)] {
+            let (x, y) = ((i as f32 + 0.51) * r.cell, (j as f32 + 0.52) * r.cell);
+            let ray = Ray::new(Vector::new(x, y, 10.0), Vector::new(0.0, 0.0, -1.0));
+            let (_, toi) = qp.cast_ray(&ray, 50.0, true).expect("the ground is under");
+            let z = 10.0 - toi;
+            assert!(
+                (z - r.height_at(x, y)).abs() < 5e-3,
+                "{kind:?} at ({x}, {y}): physics {z}, raster {}",
+                r.height_at(x, y)
+            );
+        }
+    }
+}
+
+#[test]
+fn terrain_difficulty_grows_with_the_level() {
+    let cfg = QuadrupedConfig::shipped();
+    let last = cfg.terrain.rows - 1;
+    let relief = |kind, level| {
+        let f = HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, level, 5);
+        let h = &f.raster.height;
+        h.iter().cloned().fold(f32::NEG_INFINITY, f32::max)
+            - h.iter().cloned().fold(f32::INFINITY, f32::min)
+    };
+    for kind in [
+        TerrainKind::StairsUp,
+        TerrainKind::StairsDown,
+        TerrainKind::Blocks,
+        TerrainKind::Rough,
+    ] {
+        let (easy, hard) = (relief(kind, 0), relief(kind, last));
+        assert!(
+            hard > 1.5 * easy,
+            "{kind:?}: relief {easy} on level 0, {hard} on {last}"
+        );
+    }
+}
+
+fn env(cfg: &QuadrupedConfig) -> QuadrupedEnv {
+    let grid = Arc::new(HardGrid::of_kind(
+        &cfg.terrain,
+        &cfg.hard_terrain,
+        TerrainKind::Rough,
+    ));
+    let bodies = Bodies::Sampled(cfg.small.clone(), cfg.bodies.layouts.clone());
+    QuadrupedEnv::new(cfg, grid, bodies, true).unwrap()
+}
+
+fn trot(env: &mut QuadrupedEnv, steps: usize) {
+    let mut actions = vec![0.0; JOINTS * env.num_envs()];
+    for _ in 0..steps {
+        xnav::bench::trot_actions(env.layout(), env.obs(), &mut actions);
+        env.step(&actions);
+    }
+}
+
+#[test]
+fn a_blow_up_resets_only_its_own_env() {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.env.num_envs = 4;
+    let (mut calm, mut hit) = (env(&cfg), env(&cfg));
+    trot(&mut calm, 5);
+    trot(&mut hit, 5);
+    hit.push(2, Vector::new(500.0, 0.0, 0.0));
+    trot(&mut calm, 1);
+    trot(&mut hit, 1);
+    assert!(hit.infos()[2].blew_up && hit.infos()[2].reset);
+    assert_eq!(hit.blowups(), 1);
+    let n = calm.layout().len;
+    for i in [0, 1, 3] {
+        assert!(!hit.infos()[i].blew_up);
+        assert_eq!(
+            calm.obs()[i * n..(i + 1) * n],
+            hit.obs()[i * n..(i + 1) * n]
+        );
+    }
+    // The reset env starts over, standing, with finite observations.
+    assert!(hit.obs()[2 * n..3 * n].iter().all(|x| x.is_finite()));
+    trot(&mut hit, 10);
+    assert!(hit.sim(2).base_pose().translation.is_finite());
+}
+
+#[test]
+fn stepping_is_the_same_on_one_thread_and_on_two() {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.env.num_envs = 16;
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut e = env(&cfg);
+            trot(&mut e, 30);
+            e.obs().to_vec()
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one == two, "observations differ between 1 and 2 threads");
+}
+
+#[test]
+fn observations_hold_the_30_d_proprioception_of_a_standing_body() {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.env.num_envs = 2;
+    let go2 = Arc::new(named_quadruped("go2").unwrap().body);
+    let grid = Arc::new(HardGrid::of_kind(
+        &cfg.terrain,
+        &cfg.hard_terrain,
+        TerrainKind::Flat,
+    ));
+    let mut e = QuadrupedEnv::new(&cfg, grid, Bodies::Named(go2.clone()), true).unwrap();
+    let l = e.layout().clone();
+    assert_eq!(l.proprio.len(), 30);
+    assert_eq!(l.len, 30 + 4 + 12 + 12 + 17 * 11 + 128);
+    e.step(&vec![0.0; 2 * JOINTS]);
+    let row = &e.obs()[..l.len];
+    let p = &row[l.proprio.clone()];
+    // Standing: gravity points down the base's z axis (noise ±0.05), the joints sit near the
+    // default pose.
+    assert!((p[5] + 1.0).abs() < 0.1, "projected gravity {:?}", &p[3..6]);
+    assert!(
+        p[6..18].iter().all(|q| q.abs() < 0.3),
+        "joint offsets {:?}",
+        &p[6..18]
+    );
+    assert_eq!(&row[l.body.clone()], &go2.features()[..]);
+    assert!(row[l.rays.clone()].iter().all(|r| (0.2..=8.0).contains(r)));
+}
+
+#[test]
+fn urdf_errors_name_the_link_or_joint() {
+    let text = include_str!("../assets/robots/go2.urdf");
+    let sidecar: xnav::config::QuadrupedSidecar = xnav::config::parse(
+        include_str!("../assets/robots/go2.toml"),
+        std::path::Path::new("go2.toml"),
+    )
+    .unwrap();
+    let no_foot = text.replacen(
+        r#"<geometry><sphere radius="0.022"/></geometry>"#,
+        r#"<geometry><box size="0.01 0.01 0.01"/></geometry>"#,
+        1,
+    );
+    let e = quadruped_from_urdf(&no_foot, "mine.urdf", &sidecar)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("mine.urdf: link `FL_calf` has no <sphere> foot"),
+        "{e}"
+    );
+    let tilted = text.replacen(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 1"/>"#, 1);
+    let e = quadruped_from_urdf(&tilted, "mine.urdf", &sidecar)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint `FL_thigh_joint`: axis"), "{e}");
+    let e = named_quadruped("spot").unwrap_err().to_string();
+    assert!(
+        e.contains("unknown quadruped; known: go2, a1, anymal_b"),
+        "{e}"
+    );
+}
