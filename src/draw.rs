@@ -31,9 +31,17 @@ pub fn draw_field<'a>(root: &Area<'a>, field: &Subfield, field_px: i32) -> DrawR
         [(0, 0), (field_px - 1, field_px - 1)],
         BLACK.stroke_width(1),
     ))?;
-    let to_px = to_pixels(size, field_px);
-    for o in &field.obstacles {
-        draw_obstacle(root, o, &to_px)?;
+    draw_obstacles(root, &field.obstacles, &to_pixels(size, field_px))
+}
+
+/// Each obstacle's outline in its shape's colour: boxes blue, pyramids orange, cylinders green.
+pub fn draw_obstacles<'a>(
+    root: &Area<'a>,
+    obstacles: &[Obstacle],
+    to_px: &impl Fn(f32, f32) -> (i32, i32),
+) -> DrawResult<'a> {
+    for o in obstacles {
+        draw_obstacle(root, o, to_px)?;
     }
     Ok(())
 }

@@ -138,12 +138,10 @@ fn joint_limits_hold_against_targets_beyond_them() {
         sim.step(&target);
     }
     let q = sim.joint_state().q;
-    for j in 0..JOINTS {
-        let [lo, hi] = go2.limits[j];
+    for (j, (&q, [lo, hi])) in q.iter().zip(go2.limits).enumerate() {
         assert!(
-            q[j] >= lo - 0.03 && q[j] <= hi + 0.03,
-            "joint {j} at {:.3} outside [{lo:.3}, {hi:.3}]",
-            q[j]
+            q >= lo - 0.03 && q <= hi + 0.03,
+            "joint {j} at {q:.3} outside [{lo:.3}, {hi:.3}]"
         );
     }
     assert!(
@@ -379,7 +377,7 @@ fn observations_hold_the_30_d_proprioception_of_a_standing_body() {
     let l = e.layout().clone();
     assert_eq!(l.proprio.len(), 30);
     assert_eq!(l.len, 30 + 4 + 12 + 12 + 17 * 11 + 128);
-    e.step(&vec![0.0; 2 * JOINTS]);
+    e.step(&[0.0; 2 * JOINTS]);
     let row = &e.obs()[..l.len];
     let p = &row[l.proprio.clone()];
     // Standing: gravity points down the base's z axis (noise ±0.05), the joints sit near the

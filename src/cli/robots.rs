@@ -1,7 +1,7 @@
 //! `xnav robots`: the named robots with their figures.
 
-use xnav::config::WheelConfig;
-use xnav::embodiment::{named, names, RANDOM_WHEELED};
+use xnav::config::{QuadrupedConfig, WheelConfig};
+use xnav::embodiment::{named, named_quadruped, names, quadruped_names, LegLayout, RANDOM_WHEELED};
 
 pub fn run() -> anyhow::Result<()> {
     let sim = &WheelConfig::shipped().sensors.camera;
@@ -49,6 +49,55 @@ pub fn run() -> anyhow::Result<()> {
             m.x,
             m.y,
             m.z,
+        );
+    }
+    quadrupeds()
+}
+
+/// The named quadrupeds, then the two procedural size classes.
+fn quadrupeds() -> anyhow::Result<()> {
+    let hfov = QuadrupedConfig::shipped().sensors.camera_hfov_deg;
+    println!();
+    println!(
+        "{:<15} {:<14} {:>7} {:>17} {:>13} {:>9} {:>11} {:>11}  camera (simulated {hfov:.0}°, base frame)",
+        "robot", "type", "mass kg", "base l×w×h m", "thigh/calf m", "stand m", "Kp / Kd", "τ max N·m"
+    );
+    for name in quadruped_names() {
+        let r = named_quadruped(name)?;
+        let b = &r.body;
+        let layout = match b.layout {
+            LegLayout::Fe => "quadruped FE",
+            LegLayout::Febk => "quadruped FEBK",
+        };
+        let tau = b.torque_limit.iter().cloned().fold(0.0, f32::max);
+        println!(
+            "{:<15} {:<14} {:>7.2} {:>17} {:>13} {:>9.3} {:>11} {:>11.1}  at ({:.3}, {:.3}, {:.3}), pitch {:.0}°",
+            name,
+            layout,
+            b.mass(),
+            format!("{:.3}×{:.3}×{:.3}", b.base_size.x, b.base_size.y, b.base_size.z),
+            format!("{:.3}/{:.3}", b.legs[0].thigh_length(), b.legs[0].calf_length()),
+            b.standing_height(),
+            format!("{} / {}", b.kp, b.kd),
+            tau,
+            r.camera.x,
+            r.camera.y,
+            r.camera.z,
+            r.camera.pitch_deg,
+        );
+    }
+    let cfg = QuadrupedConfig::shipped();
+    for (class, r) in [("small", &cfg.small), ("large", &cfg.large)] {
+        println!(
+            "{:<15} {:<14} {:>7} {:>17} {:>13} {:>9} {:>11} {:>11}  procedural (configs/quadruped.toml [{class}]), FE and FEBK",
+            format!("random-{class}"),
+            "quadruped",
+            format!("{}–{}", r.total_mass[0], r.total_mass[1]),
+            format!("scale {}–{}", r.scale[0], r.scale[1]),
+            format!("calf {}–{}", r.calf[0], r.calf[1]),
+            "",
+            format!("{}/{} ×mℓ", r.kp, r.kd),
+            "",
         );
     }
     Ok(())

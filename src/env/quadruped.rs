@@ -247,6 +247,11 @@ impl QuadrupedEnv {
     pub fn grid(&self) -> &HardGrid {
         &self.ctx.grid
     }
+
+    /// The height scan's points.
+    pub fn height_scan(&self) -> &HeightScan {
+        &self.ctx.scan
+    }
 }
 
 impl Slot {

@@ -18,6 +18,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 
+mod quadruped;
+
+pub use quadruped::{draw as draw_quadrupeds, draw_side};
+
 const PX_PER_M: f32 = 45.0;
 const GAP: i32 = 12;
 const GALLERY: usize = 16;
@@ -135,24 +139,52 @@ fn draw_subfield<'a>(
     if show_sensors {
         let layout = env.layout();
         let row = &env.obs()[i * layout.len..(i + 1) * layout.len];
-        let (rx, ry) = env.ray_origin(i);
-        for (k, d) in row[layout.rays.clone()].iter().enumerate() {
-            let a = pose.2 + ray_bearing(k);
+        let sensors = Sensors {
+            pose,
+            origin: env.ray_origin(i),
+            rays: &row[layout.rays.clone()],
+            points: env.height_scan().points(),
+            scan: &row[layout.height_scan.clone()],
+        };
+        sensors.draw(root, |h| if h > threshold { RED } else { BLUE }, &to_px)?;
+    }
+    draw_body(root, env.body(i), pose, &to_px, RED)
+}
+
+/// One body's rays and height scan as its observation row holds them.
+struct Sensors<'s> {
+    /// The base's `(x, y, yaw)` and the rays' origin.
+    pose: (f32, f32, f32),
+    origin: (f32, f32),
+    rays: &'s [f32],
+    /// Scan points in the base frame and the scan's values.
+    points: &'s [(f32, f32)],
+    scan: &'s [f32],
+}
+
+impl Sensors<'_> {
+    /// The rays in purple from their origin, and each scan point in `colour(value)`.
+    fn draw<'a>(
+        &self,
+        root: &Area<'a>,
+        colour: impl Fn(f32) -> RGBColor,
+        to_px: &impl Fn(f32, f32) -> (i32, i32),
+    ) -> DrawResult<'a> {
+        let (x0, y0, yaw) = self.pose;
+        let (rx, ry) = self.origin;
+        for (k, d) in self.rays.iter().enumerate() {
+            let a = yaw + ray_bearing(k);
             let end = to_px(rx + d * a.cos(), ry + d * a.sin());
             root.draw(&PathElement::new(
                 vec![to_px(rx, ry), end],
                 RGBColor(150, 60, 200).mix(0.6),
             ))?;
         }
-        let (sn, cs) = pose.2.sin_cos();
-        for (h, &(px, py)) in row[layout.height_scan.clone()]
-            .iter()
-            .zip(env.height_scan().points())
-        {
-            let (x, y) = (pose.0 + cs * px - sn * py, pose.1 + sn * px + cs * py);
-            let colour = if *h > threshold { RED } else { BLUE };
-            root.draw(&Circle::new(to_px(x, y), 1, colour.filled()))?;
+        let (sn, cs) = yaw.sin_cos();
+        for (&h, &(px, py)) in self.scan.iter().zip(self.points) {
+            let (x, y) = (x0 + cs * px - sn * py, y0 + sn * px + cs * py);
+            root.draw(&Circle::new(to_px(x, y), 1, colour(h).filled()))?;
         }
+        Ok(())
     }
-    draw_body(root, env.body(i), pose, &to_px, RED)
 }

@@ -1,0 +1,116 @@
+//! The quadruped commands: `xnav bench sim --robot quadruped`, `xnav preview --quadruped`,
+//! `xnav preview --robot NAME --side` and `xnav robots`, and their one-line errors.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn xnav(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("xnav-quad-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn one_line_error(stderr: &str, must: &[&str]) {
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for m in must {
+        assert!(stderr.contains(m), "`{m}` missing from: {stderr}");
+    }
+}
+
+#[test]
+fn bench_sim_steps_quadrupeds_on_rough_ground_and_reports_json() {
+    let (code, out, err) = xnav(&[
+        "bench",
+        "sim",
+        "--robot",
+        "quadruped",
+        "--terrain",
+        "rough",
+        "--envs",
+        "8",
+        "--steps",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(r["terrain"], "rough");
+    assert_eq!(r["robot"], "random-quadruped-small");
+    assert_eq!(r["env_steps"], 40);
+    assert_eq!(r["physics_substeps"], 4);
+    assert_eq!(r["rays"], "fast");
+    assert_eq!(r["height_scan_points"], 187);
+    assert_eq!(r["blowups"], 0);
+    assert!(r["env_steps_per_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn bench_sim_flags_for_one_robot_kind_are_refused_for_the_other() {
+    let (code, _, err) = xnav(&["bench", "sim", "--terrain", "rough", "--envs", "1"]);
+    assert_eq!(code, 2);
+    one_line_error(&err, &["--terrain", "--robot quadruped"]);
+    let (code, _, err) = xnav(&["bench", "sim", "--robot", "quadruped", "--camera"]);
+    assert_eq!(code, 2);
+    one_line_error(&err, &["--camera"]);
+}
+
+#[test]
+fn preview_draws_the_terrains_and_a_named_body_from_the_side() {
+    for args in [
+        vec!["preview", "--quadruped"],
+        vec!["preview", "--robot", "anymal_b", "--side"],
+    ] {
+        let out = scratch(&format!("{}.png", args.len()));
+        let mut full = args.clone();
+        full.extend(["--out", out.to_str().unwrap()]);
+        let (code, _, err) = xnav(&full);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let png = std::fs::read(&out).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{args:?}");
+    }
+    let (code, _, err) = xnav(&["preview", "--robot", "spot", "--side"]);
+    assert_eq!(code, 2);
+    one_line_error(&err, &["spot", "go2, a1, anymal_b"]);
+}
+
+#[test]
+fn a_bad_quadruped_config_names_its_file_and_key() {
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/quadruped.toml"
+    ))
+    .unwrap();
+    let bad = shipped.replacen("kp = 30.0", "kp = 0.0", 1);
+    assert_ne!(bad, shipped);
+    let path = scratch("bad.toml");
+    std::fs::write(&path, bad).unwrap();
+    let (code, _, err) = xnav(&["preview", "--quadruped", "--config", path.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    one_line_error(&err, &[path.to_str().unwrap(), "small.kp = 0.0", "0.1"]);
+}
+
+#[test]
+fn robots_lists_the_named_quadrupeds() {
+    let (code, out, err) = xnav(&["robots"]);
+    assert_eq!(code, 0, "{err}");
+    for line in [
+        "go2             quadruped FE     15.02",
+        "a1              quadruped FE     12.45",
+        "anymal_b        quadruped FEBK   30.62",
+    ] {
+        assert!(out.contains(line), "`{line}` missing from:\n{out}");
+    }
+}
