@@ -141,11 +141,9 @@ impl QuadrupedEnv {
             // A class whose ranges never stand is a configuration error, found before any env.
             for &layout in layouts {
                 let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
-                sample_quadruped(ranges, layout, &mut rng).map_err(|m| {
-                    Error::config(
-                        "configs/quadruped.toml",
-                        format!("[bodies] {layout:?}: {m}"),
-                    )
+                sample_quadruped(ranges, layout, &mut rng).map_err(|message| Error::Robot {
+                    source_name: format!("the {:?} quadruped ranges", cfg.bodies.class),
+                    message: format!("{layout:?} layout: {message}"),
                 })?;
             }
         }

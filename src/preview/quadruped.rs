@@ -57,8 +57,10 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
     for layout in [LegLayout::Fe, LegLayout::Febk] {
         for ranges in [&cfg.small, &cfg.large] {
             gallery.push(
-                sample_quadruped(ranges, layout, &mut rng)
-                    .map_err(|m| Error::config("configs/quadruped.toml", m))?,
+                sample_quadruped(ranges, layout, &mut rng).map_err(|message| Error::Robot {
+                    source_name: format!("the {layout:?} quadruped ranges"),
+                    message,
+                })?,
             );
         }
     }
