@@ -246,10 +246,7 @@ impl Validate for QuadrupedConfig {
         c.within("sensors.height_scan_noise", s.height_scan_noise, 0.0, 1.0);
         c.range("sensors.gait_frequency", s.gait_frequency, 0.1, 10.0);
         c.within("sensors.camera_hfov_deg", s.camera_hfov_deg, 10.0, 170.0);
-        let hs = &s.height_scan;
-        c.within("sensors.height_scan.length", hs.length, 0.1, 10.0);
-        c.within("sensors.height_scan.width", hs.width, 0.1, 10.0);
-        c.within("sensors.height_scan.spacing", hs.spacing, 0.02, 1.0);
+        s.height_scan.check(c);
         let d = &self.domain_rand;
         c.range("domain_rand.friction", d.friction, 0.05, 3.0);
         c.range("domain_rand.added_mass", d.added_mass, -0.5, 2.0);

@@ -101,6 +101,13 @@ pub struct HeightScanConfig {
 }
 
 impl HeightScanConfig {
+    /// Range checks of `[sensors.height_scan]`.
+    pub fn check(&self, c: &mut Check) {
+        c.within("sensors.height_scan.length", self.length, 0.1, 10.0);
+        c.within("sensors.height_scan.width", self.width, 0.1, 10.0);
+        c.within("sensors.height_scan.spacing", self.spacing, 0.02, 1.0);
+    }
+
     /// Points along x and along y.
     pub fn grid(&self) -> (usize, usize) {
         let n = |extent: f32| (extent / self.spacing + 1e-3).floor() as usize + 1;
@@ -181,10 +188,7 @@ impl Validate for WheelConfig {
         c.within("sensors.lin_vel_noise", s.lin_vel_noise, 0.0, 1.0);
         c.within("sensors.ang_vel_noise", s.ang_vel_noise, 0.0, 2.0);
         c.within("sensors.ground_threshold", s.ground_threshold, 0.0, 0.5);
-        let h = &s.height_scan;
-        c.within("sensors.height_scan.length", h.length, 0.1, 10.0);
-        c.within("sensors.height_scan.width", h.width, 0.1, 10.0);
-        c.within("sensors.height_scan.spacing", h.spacing, 0.02, 1.0);
+        s.height_scan.check(c);
         let k = &s.camera;
         c.within("sensors.camera.width", k.width, 8, 2048);
         c.within("sensors.camera.height", k.height, 4, 2048);

@@ -6,6 +6,7 @@
 //! may not be rotated. Moments of inertia are read as their diagonal.
 
 use super::quadruped::{Inertial, Leg, QuadrupedBody, JOINTS, LEGS};
+use super::urdf::read_urdf;
 use crate::config::QuadrupedSidecar;
 use crate::error::{Error, Result};
 use rapier3d::math::Vector;
@@ -17,17 +18,13 @@ pub fn quadruped_from_urdf(
     source: &str,
     sidecar: &QuadrupedSidecar,
 ) -> Result<QuadrupedBody> {
-    let fail = |message: String| Error::Robot {
-        source_name: source.to_string(),
-        message,
-    };
-    let robot = urdf_rs::read_from_string(text).map_err(|e| {
-        fail(format!(
-            "not a valid URDF: {}",
-            e.to_string().replace('\n', " ")
-        ))
-    })?;
-    Reader { robot: &robot }.body(sidecar).map_err(fail)
+    let robot = read_urdf(text, source)?;
+    Reader { robot: &robot }
+        .body(sidecar)
+        .map_err(|message| Error::Robot {
+            source_name: source.to_string(),
+            message,
+        })
 }
 
 fn vec3(v: &urdf_rs::Vec3) -> Vector {

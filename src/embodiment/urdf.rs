@@ -27,12 +27,7 @@ impl UrdfBody {
             source_name: source.to_string(),
             message,
         };
-        let robot = urdf_rs::read_from_string(text).map_err(|e| {
-            fail(format!(
-                "not a valid URDF: {}",
-                e.to_string().replace('\n', " ")
-            ))
-        })?;
+        let robot = read_urdf(text, source)?;
         if robot.links.is_empty() {
             return Err(fail("the URDF has no <link>".into()));
         }
@@ -135,6 +130,14 @@ impl UrdfBody {
             l.max_ang_acc,
         )
     }
+}
+
+/// Parses URDF text; `source` names it in the one-line error.
+pub(super) fn read_urdf(text: &str, source: &str) -> Result<urdf_rs::Robot> {
+    urdf_rs::read_from_string(text).map_err(|e| Error::Robot {
+        source_name: source.to_string(),
+        message: format!("not a valid URDF: {}", e.to_string().replace('\n', " ")),
+    })
 }
 
 type Frame = (Rotation, Vector);

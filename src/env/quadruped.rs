@@ -256,15 +256,7 @@ impl Slot {
     fn new(ctx: &Context, index: usize, level: usize) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.cfg.env.seed);
         rng.set_stream(index as u64);
-        let (body, field, dynamics, pose) = Self::draw(ctx, &mut rng, index, level);
-        let sim = QuadrupedSim::new(
-            body.clone(),
-            &ctx.ground[field],
-            &ctx.cfg.env,
-            dynamics,
-            pose,
-            &body.default_pose,
-        );
+        let (body, field, sim) = Self::draw(ctx, &mut rng, index, level);
         let mut slot = Slot {
             rng,
             index,
@@ -284,13 +276,14 @@ impl Slot {
         slot
     }
 
-    /// A body, a subfield at `level`, the episode's dynamics and the start pose.
+    /// A body, a subfield at `level`, and its world with the episode's dynamics, the body at
+    /// rest in its default pose over the subfield's centre.
     fn draw(
         ctx: &Context,
         rng: &mut ChaCha8Rng,
         index: usize,
         level: usize,
-    ) -> (Arc<QuadrupedBody>, usize, Dynamics, Pose) {
+    ) -> (Arc<QuadrupedBody>, usize, QuadrupedSim) {
         let body = match &ctx.bodies {
             Bodies::Named(b) => b.clone(),
             Bodies::Sampled(ranges, layouts) => Arc::new(
@@ -311,7 +304,15 @@ impl Slot {
         let yaw = rng.random_range(0.0..std::f32::consts::TAU);
         let z = f.start_height() + body.standing_height() + 0.02;
         let pose = Pose::from_parts(Vector::new(c, c, z), Rotation::from_rotation_z(yaw));
-        (body, field, dynamics, pose)
+        let sim = QuadrupedSim::new(
+            body.clone(),
+            &ctx.ground[field],
+            &ctx.cfg.env,
+            dynamics,
+            pose,
+            &body.default_pose,
+        );
+        (body, field, sim)
     }
 
     /// Draws this episode's gait, pushes and delay.
@@ -329,15 +330,8 @@ impl Slot {
 
     /// A new episode with a fresh draw, on this env's level.
     fn reset(&mut self, ctx: &Context) {
-        let (body, field, dynamics, pose) = Self::draw(ctx, &mut self.rng, self.index, self.level);
-        self.sim = QuadrupedSim::new(
-            body.clone(),
-            &ctx.ground[field],
-            &ctx.cfg.env,
-            dynamics,
-            pose,
-            &body.default_pose,
-        );
+        let (body, field, sim) = Self::draw(ctx, &mut self.rng, self.index, self.level);
+        self.sim = sim;
         self.body = body;
         self.field = field;
         self.begin(ctx);
