@@ -342,6 +342,12 @@ fn a_blow_up_resets_only_its_own_env() {
     assert!(hit.obs()[2 * n..3 * n].iter().all(|x| x.is_finite()));
     trot(&mut hit, 10);
     assert!(hit.sim(2).base_pose().translation.is_finite());
+    // A non-finite state is a blow-up too.
+    hit.push(1, Vector::splat(f32::NAN));
+    trot(&mut hit, 1);
+    assert!(hit.infos()[1].blew_up, "{:?}", hit.infos()[1]);
+    assert_eq!(hit.blowups(), 2);
+    assert!(hit.obs().iter().all(|x| x.is_finite()));
 }
 
 #[test]

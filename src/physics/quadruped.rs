@@ -290,13 +290,15 @@ impl QuadrupedSim {
         v[2] += dv.z;
     }
 
-    /// Whether the state has blown up: a non-finite number, a runaway velocity, or the base
-    /// more than 0.5 m below `ground_z` (through the ground).
+    /// Whether the state has blown up: a non-finite number (in the state, or in a body that
+    /// rapier quarantined for it), a runaway velocity, or the base more than 0.5 m below
+    /// `ground_z` (through the ground).
     pub fn blown_up(&self, ground_z: f32) -> bool {
         let p = self.base_pose().translation;
         let (v, w) = self.base_velocity();
         let s = self.joint_state();
-        !(p.is_finite() && v.is_finite() && w.is_finite())
+        !self.world.quarantine().is_empty()
+            || !(p.is_finite() && v.is_finite() && w.is_finite())
             || s.q.iter().chain(&s.qd).any(|x| !x.is_finite())
             || v.length() > MAX_LIN_VEL
             || w.length() > MAX_ANG_VEL
