@@ -27,7 +27,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Draw the world from above: subfields of several levels, bodies, rays and height scan.
+    /// Draw the world from above: subfields of several levels, bodies, rays and height scan;
+    /// with --quadruped the hard terrains and quadrupeds from the side; with --robot NAME
+    /// --side one quadruped's kinematic chain.
     Preview(preview::Args),
     /// Train a PPO expert with privileged observations (height scan, body parameters).
     TrainExpert(train::Args),
@@ -38,7 +40,8 @@ enum Command {
     Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
-    /// Measure throughput: env-steps per second of the simulator, samples per second of PPO.
+    /// Measure throughput: env-steps per second of the simulator (wheeled or quadruped),
+    /// samples per second of PPO.
     #[command(subcommand)]
     Bench(bench::Bench),
 }
