@@ -25,7 +25,7 @@ pub struct Args {
     #[arg(long, requires = "side")]
     robot: Option<String>,
     /// Draw one quadruped from its left side in the default pose, 1.4 m across: base box,
-    /// each leg's hip, thigh, knee and foot (front legs red, hind blue, far legs pale), the
+    /// front camera (black square), each leg's hip, thigh, knee and foot (front legs red, hind blue, far legs pale), the
     /// ground line and a 10 cm bar, to check its shape against the real robot.
     #[arg(long, requires = "robot")]
     side: bool,

@@ -130,5 +130,7 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
         kd: r.kd * mass_ratio * length_ratio * gain,
         default_pose,
         action_scale: r.action_scale,
+        // On the front edge of the base's top.
+        camera: Vector::new(half.x, 0.0, half.z),
     }
 }

@@ -157,6 +157,8 @@ pub struct QuadrupedBody {
     /// The joint angles the actions are offsets from, and the scale of those offsets.
     pub default_pose: [f32; JOINTS],
     pub action_scale: f32,
+    /// The front depth camera's position in the base frame, where the rays start.
+    pub camera: Vector,
 }
 
 impl QuadrupedBody {

@@ -219,6 +219,7 @@ impl Reader<'_> {
             kd: sidecar.kd,
             default_pose: sidecar.default_pose,
             action_scale: sidecar.action_scale,
+            camera: Vector::new(sidecar.camera.x, sidecar.camera.y, sidecar.camera.z),
         })
     }
 }

@@ -40,7 +40,8 @@ pub struct QuadLayout {
     pub action: Range<usize>,
     /// Base height over each scan point, less the standing height, m.
     pub height_scan: Range<usize>,
-    /// The 128 unified rays from the front camera (zeros when rays are off).
+    /// The 128 unified rays from the front camera, level, along the base's heading (zeros
+    /// when rays are off).
     pub rays: Range<usize>,
     pub len: usize,
 }
@@ -424,9 +425,8 @@ impl Slot {
         }
         let rays = &mut row[l.rays.clone()];
         if ctx.rays {
-            let ahead = b.base_center.x + 0.5 * b.base_size.x;
-            let (x, y) = (t.x + ahead * yaw.cos(), t.y + ahead * yaw.sin());
-            fast_rays(&field.raster, (x, y, yaw), rays);
+            let eye = pose * b.camera;
+            fast_rays(&field.raster, (eye.x, eye.y, yaw), rays);
         } else {
             rays.fill(0.0);
         }

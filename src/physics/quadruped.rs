@@ -297,8 +297,8 @@ impl QuadrupedSim {
         let p = self.base_pose().translation;
         let (v, w) = self.base_velocity();
         let s = self.joint_state();
-        !self.world.quarantine().is_empty()
-            || !(p.is_finite() && v.is_finite() && w.is_finite())
+        let finite = p.is_finite() && v.is_finite() && w.is_finite();
+        !(finite && self.world.quarantine().is_empty())
             || s.q.iter().chain(&s.qd).any(|x| !x.is_finite())
             || v.length() > MAX_LIN_VEL
             || w.length() > MAX_ANG_VEL

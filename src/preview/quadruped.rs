@@ -145,10 +145,10 @@ fn draw_hard_field<'a>(root: &Area<'a>, env: &QuadrupedEnv, i: usize) -> DrawRes
     let layout = env.layout();
     let row = &env.obs()[i * layout.len..(i + 1) * layout.len];
     let b = sim.body();
-    let ahead = b.base_center.x + 0.5 * b.base_size.x;
+    let eye = pose * b.camera;
     let sensors = Sensors {
         pose: (x, y, yaw),
-        origin: (x + ahead * yaw.cos(), y + ahead * yaw.sin()),
+        origin: (eye.x, eye.y),
         rays: &row[layout.rays.clone()],
         points: env.height_scan().points(),
         scan: &row[layout.height_scan.clone()],
@@ -180,8 +180,8 @@ fn draw_hard_field<'a>(root: &Area<'a>, env: &QuadrupedEnv, i: usize) -> DrawRes
 }
 
 /// The body from its left side, to a scale of `SIDE_M` across `px` pixels: the ground line,
-/// the base box, and each leg's hip–thigh–knee–foot chain with its foot sphere; the far
-/// (right) legs pale. A 10 cm bar sits in the lower left corner.
+/// the base box, the front camera (a black square), and each leg's hip–thigh–knee–foot chain
+/// with its foot sphere; the far (right) legs pale. A 10 cm bar sits in the lower left corner.
 fn side_view<'a>(root: &Area<'a>, b: &QuadrupedBody, px: i32) -> DrawResult<'a> {
     let s = px as f32 / SIDE_M;
     let ground = -b.standing_height();
@@ -226,6 +226,11 @@ fn side_view<'a>(root: &Area<'a>, b: &QuadrupedBody, px: i32) -> DrawResult<'a> 
         let r = (b.foot_radius * s).max(2.0) as i32;
         root.draw(&Circle::new(to_px(foot.x, foot.z), r, colour.filled()))?;
     }
+    let (cx, cz) = to_px(b.camera.x, b.camera.z);
+    root.draw(&Rectangle::new(
+        [(cx - 4, cz - 4), (cx + 4, cz + 4)],
+        BLACK.filled(),
+    ))?;
     let bar = [(0.05 * px as f32) as i32, (0.96 * px as f32) as i32];
     root.draw(&PathElement::new(
         vec![(bar[0], bar[1]), (bar[0] + (0.1 * s) as i32, bar[1])],
