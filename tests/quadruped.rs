@@ -172,7 +172,10 @@ fn a_body_dropped_on_stairs_rests_on_the_treads() {
     // Over the stairs 1.8 m from the centre, facing along them, from 10 cm over the top tread
     // under it.
     let (x, y) = (5.0 + 1.8, 5.0);
-    let top = field.raster.height_at(x, y) + field.raster.height_at(x + 0.25, y);
+    let top = field
+        .raster
+        .height_at(x, y)
+        .max(field.raster.height_at(x + 0.25, y));
     let pose = Pose::from_translation(Vector::new(x, y, top + a1.standing_height() + 0.1));
     let mut sim = QuadrupedSim::new(
         Arc::new(a1.clone()),
@@ -394,7 +397,21 @@ fn observations_hold_the_30_d_proprioception_of_a_standing_body() {
         "joint offsets {:?}",
         &p[6..18]
     );
-    assert_eq!(&row[l.body.clone()], &go2.features()[..]);
+    // The body parameters are Go2's, with this episode's mass and gains.
+    let (body, nominal) = (&row[l.body.clone()], go2.features(0.0, 1.0));
+    for k in [0, 1, 2, 4, 5, 6, 7, 8] {
+        assert_eq!(body[k], nominal[k], "parameter {k}");
+    }
+    let d = &cfg.domain_rand;
+    let gain = body[9] / nominal[9];
+    assert!(
+        (d.gain_factor[0]..=d.gain_factor[1]).contains(&gain),
+        "gain {gain}"
+    );
+    assert!((body[10] / nominal[10] - gain).abs() < 1e-5);
+    let added = body[3] - nominal[3];
+    let [lo, hi] = d.added_mass.map(|f| f * go2.base.mass);
+    assert!((lo - 1e-4..=hi + 1e-4).contains(&added), "added {added} kg");
     assert!(row[l.rays.clone()].iter().all(|r| (0.2..=8.0).contains(r)));
 }
 
@@ -423,6 +440,16 @@ fn urdf_errors_name_the_link_or_joint() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("joint `FL_thigh_joint`: axis"), "{e}");
+    let crossed = text.replacen(
+        r#"<origin xyz="0.1934 0.0465 0" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.1934 0.0465 0" rpy="0 0 0"/>"#,
+        1,
+    );
+    assert_ne!(crossed, text);
+    let e = quadruped_from_urdf(&crossed, "mine.urdf", &sidecar)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("must sit one in each quadrant"), "{e}");
     let e = named_quadruped("spot").unwrap_err().to_string();
     assert!(
         e.contains("unknown quadruped; known: go2, a1, anymal_b"),

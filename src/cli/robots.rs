@@ -56,7 +56,7 @@ pub fn run() -> anyhow::Result<()> {
 
 /// The named quadrupeds, then the two procedural size classes.
 fn quadrupeds() -> anyhow::Result<()> {
-    let hfov = QuadrupedConfig::shipped().sensors.camera_hfov_deg;
+    let hfov = xnav::obs::RAY_FOV.to_degrees();
     println!();
     println!(
         "{:<15} {:<14} {:>7} {:>17} {:>13} {:>9} {:>11} {:>11}  camera (simulated {hfov:.0}°, base frame)",

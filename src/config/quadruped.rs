@@ -153,7 +153,6 @@ pub struct QuadSensorConfig {
     pub joint_vel_noise: f32,
     pub height_scan_noise: f32,
     pub gait_frequency: [f32; 2],
-    pub camera_hfov_deg: f32,
     pub height_scan: HeightScanConfig,
 }
 
@@ -213,6 +212,7 @@ impl Validate for QuadrupedConfig {
         );
         self.small.check("small", c);
         self.large.check("large", c);
+        // Obstacles must rise over the hard terrain's obstacle threshold (`terrain/hard.rs`).
         self.terrain.check(c, 0.05);
         let h = &self.hard_terrain;
         c.holds(
@@ -245,7 +245,6 @@ impl Validate for QuadrupedConfig {
         c.within("sensors.joint_vel_noise", s.joint_vel_noise, 0.0, 10.0);
         c.within("sensors.height_scan_noise", s.height_scan_noise, 0.0, 1.0);
         c.range("sensors.gait_frequency", s.gait_frequency, 0.1, 10.0);
-        c.within("sensors.camera_hfov_deg", s.camera_hfov_deg, 10.0, 170.0);
         s.height_scan.check(c);
         let d = &self.domain_rand;
         c.range("domain_rand.friction", d.friction, 0.05, 3.0);

@@ -17,7 +17,7 @@ pub const JOINTS: usize = 12;
 pub const SAG: f32 = 0.35;
 
 /// The narrowest stance, as half its width over the standing height, that a body may have:
-/// Go2, A1 and ANYmal B stand at 0.44–0.49 (`quadrupeds.md` §1–3); tall bodies on narrower
+/// Go2, A1 and ANYmal B stand at about 0.5 in their default poses; tall bodies on narrower
 /// stances tip sideways under PD within 5 s.
 pub const MIN_WIDTH: f32 = 0.3;
 
@@ -64,14 +64,34 @@ pub struct Inertial {
 }
 
 impl Inertial {
-    /// A uniform rod of `mass` from the origin to `end`, its moments about its centre.
+    /// A uniform rod of `mass` from the origin to `end`, a solid cylinder of a tenth of its
+    /// length in radius: m·l²/12 about its centre across the rod, m·l²/200 along it. The
+    /// moments are about the link frame's axes, so `end` should lie along one of them.
     pub fn rod(mass: f32, end: Vector) -> Self {
         let l2 = end.length_squared();
-        let across = mass * l2 / 12.0 + 1e-6;
+        let (across, along) = (mass * l2 / 12.0, mass * l2 / 200.0);
+        let u = end.normalize_or_zero();
         Inertial {
             mass,
             com: 0.5 * end,
-            inertia: Vector::splat(across).max(Vector::splat(1e-6)),
+            inertia: Vector::splat(across) - (across - along) * u * u + Vector::splat(1e-6),
+        }
+    }
+
+    /// Two parts as one: their total mass, joint centre of mass, and moments about it (the
+    /// parallel-axis theorem on each part's diagonal).
+    pub fn merged(self, other: Inertial) -> Inertial {
+        let mass = self.mass + other.mass;
+        let com = (self.mass * self.com + other.mass * other.com) / mass;
+        let shifted = |p: Inertial| {
+            let d = p.com - com;
+            let d2 = d * d;
+            p.inertia + p.mass * Vector::new(d2.y + d2.z, d2.x + d2.z, d2.x + d2.y)
+        };
+        Inertial {
+            mass,
+            com,
+            inertia: shifted(self) + shifted(other),
         }
     }
 
@@ -111,14 +131,14 @@ pub struct Leg {
 }
 
 impl Leg {
-    /// Thigh length: thigh joint to knee, m.
+    /// Thigh length: thigh joint to knee in the leg's plane (x–z), m.
     pub fn thigh_length(&self) -> f32 {
-        self.knee.length()
+        self.knee.x.hypot(self.knee.z)
     }
 
-    /// Calf length: knee to foot centre, m.
+    /// Calf length: knee to foot centre in the leg's plane (x–z), m.
     pub fn calf_length(&self) -> f32 {
-        self.foot.length()
+        self.foot.x.hypot(self.foot.z)
     }
 
     /// Joint, knee and foot positions in the base frame for joint angles `q` = (hip, thigh,
@@ -198,17 +218,6 @@ impl QuadrupedBody {
         self.height_at(&self.default_pose)
     }
 
-    /// Base length and width for the unified observation's body size: the span of the hips
-    /// and the base box, whichever is larger.
-    pub fn footprint(&self) -> (f32, f32) {
-        let feet = self.feet(&self.default_pose);
-        let fx = feet.iter().map(|f| f.x.abs()).fold(0.0, f32::max) + self.foot_radius;
-        let fy = feet.iter().map(|f| f.y.abs()).fold(0.0, f32::max) + self.foot_radius;
-        let bx = self.base_center.x.abs() + 0.5 * self.base_size.x;
-        let by = self.base_center.y.abs() + 0.5 * self.base_size.y;
-        (2.0 * fx.max(bx), 2.0 * fy.max(by))
-    }
-
     /// Why this body cannot stand in its default pose, if it cannot: the static checks that
     /// the generator applies to every sample (the simulation tests confirm them).
     ///
@@ -266,8 +275,8 @@ impl QuadrupedBody {
 
     /// Leg `i`'s thigh and knee under a vertical foot load `load` with the base held: the
     /// fixed point of q = q₀ − τ(q)/Kp, where τ(q) is the load's torque about each joint at
-    /// the current angles. Reports a torque over half its limit, a sag over `SAG`, or a
-    /// buckling leg (no fixed point).
+    /// the current angles. Reports a torque over half its limit, a sag over `SAG` on the way,
+    /// or a buckling leg (no fixed point within 50 iterations).
     fn quasi_static_sag(&self, i: usize, leg: &Leg, load: f32) -> Option<String> {
         let q0 = Self::leg_angles(&self.default_pose, i);
         let mut q = q0;
@@ -292,9 +301,13 @@ impl QuadrupedBody {
                     self.kp
                 ));
             }
+            let moved = (next[1] - q[1]).abs().max((next[2] - q[2]).abs());
             q = next;
+            if moved < 1e-5 {
+                return None;
+            }
         }
-        None
+        Some(format!("leg {i} buckles under Kp {:.1}", self.kp))
     }
 
     /// Centre of mass in the base frame at joint angles `q`.
@@ -310,22 +323,24 @@ impl QuadrupedBody {
     }
 
     /// The body parameters of the privileged observation (§IV-A2): base size (3) and mass,
-    /// thigh and calf lengths and masses, foot radius, and the PD gains: 12 numbers.
-    pub fn features(&self) -> [f32; 12] {
+    /// thigh and calf lengths and masses, foot radius, the PD gains and the total mass: 12
+    /// numbers, for an episode that adds `added_mass` kg to the base and scales the gains by
+    /// `gain_factor` (0 and 1: the nominal body).
+    pub fn features(&self, added_mass: f32, gain_factor: f32) -> [f32; 12] {
         let l = &self.legs[0];
         [
             self.base_size.x,
             self.base_size.y,
             self.base_size.z,
-            self.base.mass,
+            self.base.mass + added_mass,
             l.thigh_length(),
             l.calf_length(),
             l.links[1].mass,
             l.links[2].mass,
             self.foot_radius,
-            self.kp,
-            self.kd,
-            self.mass(),
+            self.kp * gain_factor,
+            self.kd * gain_factor,
+            self.mass() + added_mass,
         ]
     }
 }
@@ -350,6 +365,25 @@ pub fn stance_angles(thigh: f32, calf: f32, ahead: f32, depth: f32, sign: f32) -
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn merged_parts_add_their_moments_about_the_joint_centre_of_mass() {
+        let point = |mass: f32, z: f32| Inertial {
+            mass,
+            com: Vector::new(0.0, 0.0, z),
+            inertia: Vector::splat(0.001),
+        };
+        // 1 kg at z = 0 and 3 kg at z = −0.4: the centre of mass at −0.3, and about it
+        // 1·0.3² + 3·0.1² = 0.12 kg·m² across z, on top of the parts' own 0.002.
+        let m = point(1.0, 0.0).merged(point(3.0, -0.4));
+        assert_eq!(m.mass, 4.0);
+        assert!((m.com.z + 0.3).abs() < 1e-6);
+        assert!((m.inertia.x - 0.122).abs() < 1e-6 && (m.inertia.y - 0.122).abs() < 1e-6);
+        assert!((m.inertia.z - 0.002).abs() < 1e-6);
+        // A rod along z: m·l²/12 across it, m·l²/200 along it.
+        let rod = Inertial::rod(1.2, Vector::new(0.0, 0.0, -0.3));
+        assert!((rod.inertia.x - 0.009).abs() < 1e-5 && (rod.inertia.z - 0.00054).abs() < 1e-5);
+    }
 
     #[test]
     fn stance_angles_reproduce_the_unitree_default_and_put_the_foot_below_the_hip() {

@@ -77,13 +77,18 @@ impl Reader<'_> {
         }
     }
 
-    fn check_joint(j: &urdf_rs::Joint, axis: Vector) -> Found<()> {
+    fn unrotated(j: &urdf_rs::Joint) -> Found<()> {
         if j.origin.rpy.0.iter().any(|a| a.abs() > 1e-9) {
             return Err(format!(
                 "joint `{}`: a rotated joint origin (rpy) is not supported",
                 j.name
             ));
         }
+        Ok(())
+    }
+
+    fn check_joint(j: &urdf_rs::Joint, axis: Vector) -> Found<()> {
+        Self::unrotated(j)?;
         if (vec3(&j.axis.xyz) - axis).length() > 1e-4 {
             return Err(format!(
                 "joint `{}`: axis {:?} must be {axis:?}",
@@ -113,6 +118,7 @@ impl Reader<'_> {
         }
         for j in &self.robot.joints {
             if j.parent.link == calf.name && matches!(j.joint_type, JointType::Fixed) {
+                Self::unrotated(j)?;
                 let foot = self.link(&j.child.link)?;
                 if let Some((at, r)) = sphere(foot) {
                     let mut i = Self::inertial(foot);
@@ -155,11 +161,21 @@ impl Reader<'_> {
                 hips.len()
             ));
         }
-        // FL, FR, RL, RR: front before rear, then left before right.
-        hips.sort_by(|a, b| {
-            let key = |j: &urdf_rs::Joint| (j.origin.xyz.0[0] < 0.0, j.origin.xyz.0[1] < 0.0);
-            key(a).cmp(&key(b))
-        });
+        // FL, FR, RL, RR: front before rear, then left before right; one hip per quadrant.
+        let key = |j: &urdf_rs::Joint| (j.origin.xyz.0[0] < 0.0, j.origin.xyz.0[1] < 0.0);
+        hips.sort_by_key(|j| key(j));
+        let quadrants: Vec<_> = hips.iter().map(|j| key(j)).collect();
+        if quadrants != [(false, false), (false, true), (true, false), (true, true)]
+            || hips
+                .iter()
+                .any(|j| j.origin.xyz.0[0] == 0.0 || j.origin.xyz.0[1] == 0.0)
+        {
+            let names: Vec<&str> = hips.iter().map(|j| j.name.as_str()).collect();
+            return Err(format!(
+                "hip joints {} must sit one in each quadrant of the base (x front/rear, y left/right)",
+                names.join(", ")
+            ));
+        }
         let mut limits = [[0.0; 2]; JOINTS];
         let mut torque = [0.0; JOINTS];
         let mut velocity = [0.0; JOINTS];
@@ -187,10 +203,7 @@ impl Reader<'_> {
             feet_radius = Some(radius);
             let mut calf_inertial = Self::inertial(calf_link);
             if let Some(f) = foot_inertial {
-                let m = calf_inertial.mass + f.mass;
-                calf_inertial.com = (calf_inertial.mass * calf_inertial.com + f.mass * f.com) / m;
-                calf_inertial.inertia += f.inertia;
-                calf_inertial.mass = m;
+                calf_inertial = calf_inertial.merged(f);
             }
             legs.push(Leg {
                 hip: vec3(&hip.origin.xyz),

@@ -34,7 +34,8 @@ pub struct QuadLayout {
     pub proprio: Range<usize>,
     /// sin 2π(φ + offset) per foot: the gait clock t_gait.
     pub gait: Range<usize>,
-    /// `QuadrupedBody::features`, the privileged body parameters.
+    /// `QuadrupedBody::features` with the episode's mass and gains: the privileged body
+    /// parameters.
     pub body: Range<usize>,
     /// The last action.
     pub action: Range<usize>,
@@ -115,6 +116,8 @@ struct Slot {
     frequency: f32,
     next_push: f32,
     delay: usize,
+    /// This episode's body parameters, with its randomised mass and gains.
+    features: [f32; 12],
     /// Joint targets of the last `MAX_DELAY + 1` steps, newest first.
     targets: [[f32; JOINTS]; MAX_DELAY + 1],
     action: [f32; JOINTS],
@@ -257,8 +260,9 @@ impl Slot {
     fn new(ctx: &Context, index: usize, level: usize) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.cfg.env.seed);
         rng.set_stream(index as u64);
-        let (body, field, sim) = Self::draw(ctx, &mut rng, index, level);
+        let (body, field, sim, features) = Self::draw(ctx, &mut rng, index, level);
         let mut slot = Slot {
+            features,
             rng,
             index,
             sim,
@@ -284,20 +288,23 @@ impl Slot {
         rng: &mut ChaCha8Rng,
         index: usize,
         level: usize,
-    ) -> (Arc<QuadrupedBody>, usize, QuadrupedSim) {
+    ) -> (Arc<QuadrupedBody>, usize, QuadrupedSim, [f32; 12]) {
         let body = match &ctx.bodies {
             Bodies::Named(b) => b.clone(),
-            Bodies::Sampled(ranges, layouts) => Arc::new(
-                sample_quadruped(ranges, layouts[index % layouts.len()], rng)
-                    .expect("QuadrupedEnv::new checked that these ranges stand"),
-            ),
+            // `QuadrupedEnv::new` drew a standing body from these ranges, so a run of failed
+            // draws ends.
+            Bodies::Sampled(ranges, layouts) => Arc::new(loop {
+                if let Ok(b) = sample_quadruped(ranges, layouts[index % layouts.len()], rng) {
+                    break b;
+                }
+            }),
         };
         let grid = &ctx.grid;
         let field = level * grid.cols + rng.random_range(0..grid.cols);
         let d = &ctx.cfg.domain_rand;
         let dynamics = Dynamics {
             friction: uniform(rng, d.friction),
-            added_mass: uniform(rng, d.added_mass) * body.mass(),
+            added_mass: uniform(rng, d.added_mass) * body.base.mass,
             gain_factor: uniform(rng, d.gain_factor),
         };
         let f = &grid.fields[field];
@@ -313,7 +320,8 @@ impl Slot {
             pose,
             &body.default_pose,
         );
-        (body, field, sim)
+        let features = body.features(dynamics.added_mass, dynamics.gain_factor);
+        (body, field, sim, features)
     }
 
     /// Draws this episode's gait, pushes and delay.
@@ -331,8 +339,9 @@ impl Slot {
 
     /// A new episode with a fresh draw, on this env's level.
     fn reset(&mut self, ctx: &Context) {
-        let (body, field, sim) = Self::draw(ctx, &mut self.rng, self.index, self.level);
+        let (body, field, sim, features) = Self::draw(ctx, &mut self.rng, self.index, self.level);
         self.sim = sim;
+        self.features = features;
         self.body = body;
         self.field = field;
         self.begin(ctx);
@@ -408,7 +417,7 @@ impl Slot {
         for (k, o) in row[l.gait.clone()].iter_mut().enumerate() {
             *o = (std::f32::consts::TAU * (self.phase + TROT[k])).sin();
         }
-        row[l.body.clone()].copy_from_slice(&b.features());
+        row[l.body.clone()].copy_from_slice(&self.features);
         row[l.action.clone()].copy_from_slice(&self.action);
 
         let field = &ctx.grid.fields[self.field];

@@ -51,7 +51,6 @@ pub struct QuadrupedSim {
     base: RigidBodyHandle,
     /// The first hip's joint: the handle by which rapier finds the multibody.
     first_joint: MultibodyJointHandle,
-    feet: [ColliderHandle; LEGS],
     calves: [RigidBodyHandle; LEGS],
     body: Arc<QuadrupedBody>,
     kp: f32,
@@ -118,7 +117,6 @@ impl QuadrupedSim {
             body.kd * dynamics.gain_factor,
         );
         let mut first_joint = None;
-        let mut feet = Vec::with_capacity(LEGS);
         let mut calves = Vec::with_capacity(LEGS);
         for (i, leg) in body.legs.iter().enumerate() {
             let zero = leg.chain([0.0; 3]).0;
@@ -150,14 +148,13 @@ impl QuadrupedSim {
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(body_groups())
                 .build();
-            feet.push(world.insert_collider(foot, Some(parent)));
+            world.insert_collider(foot, Some(parent));
             calves.push(parent);
         }
         let mut sim = QuadrupedSim {
             world,
             base,
             first_joint: first_joint.expect("a body has legs"),
-            feet: feet.try_into().expect("4 feet"),
             calves: calves.try_into().expect("4 calves"),
             body,
             kp,
@@ -305,14 +302,6 @@ impl QuadrupedSim {
             || p.z < ground_z - 0.5
     }
 
-    /// Whether foot `leg` touches anything now.
-    pub fn foot_contact(&self, leg: usize) -> bool {
-        self.world
-            .narrow_phase
-            .contact_pairs_with(self.feet[leg])
-            .any(|p| p.has_any_active_contact())
-    }
-
     /// Foot `leg`'s centre in the world (from its calf, whose pose is current even before
     /// the first step syncs the colliders).
     pub fn foot_position(&self, leg: usize) -> Vector {
@@ -322,15 +311,5 @@ impl QuadrupedSim {
     /// The body this world moves.
     pub fn body(&self) -> &QuadrupedBody {
         &self.body
-    }
-
-    /// The rapier world, for sensors that raycast it.
-    pub fn world(&self) -> &PhysicsWorld {
-        &self.world
-    }
-
-    /// The base's rigid-body handle (sensors exclude the robot from their rays).
-    pub fn base_handle(&self) -> RigidBodyHandle {
-        self.base
     }
 }

@@ -15,7 +15,7 @@ use crate::embodiment::{
 };
 use crate::env::{Bodies, QuadrupedEnv};
 use crate::error::{Error, Result};
-use crate::terrain::{HardField, HardGrid};
+use crate::terrain::{layout_seed, HardField, HardGrid};
 use plotters::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -37,15 +37,17 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
         .iter()
         .enumerate()
         .map(|(k, &kind)| {
-            HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, last, k as u64)
+            let seed = layout_seed(cfg.terrain.seed, k, false);
+            HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, last, seed)
         })
         .collect();
+    // One field per row, so env k stands on kind k.
     let grid = Arc::new(HardGrid {
-        rows: 1,
-        cols: fields.len(),
+        rows: fields.len(),
+        cols: 1,
         fields,
     });
-    cfg.terrain.initial_level_max = 0;
+    cfg.terrain.initial_level_max = kinds.len() - 1;
     let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
     let env = QuadrupedEnv::new(&cfg, grid, bodies, true)?;
 

@@ -51,12 +51,8 @@ impl HardField {
             TerrainKind::Obstacles | TerrainKind::RoughObstacles => obstacles(t, level, &mut rng),
             _ => Vec::new(),
         };
+        // The obstacles alone: their heights and the distance field the rays read.
         let on_obstacles = Raster::build(&obstacles, t.subfield_size, t.cell, OBSTACLE_THRESHOLD);
-        let occupied: Vec<bool> = on_obstacles
-            .height
-            .iter()
-            .map(|&z| z > OBSTACLE_THRESHOLD)
-            .collect();
         let ground = match kind {
             TerrainKind::Flat | TerrainKind::Obstacles => vec![0.0; n * n],
             TerrainKind::StairsUp => grid.stairs(h, -lerp(h.stair_height)),
@@ -75,7 +71,10 @@ impl HardField {
             kind,
             level,
             obstacles: if level_ground { obstacles } else { Vec::new() },
-            raster: Raster::from_heights(n, t.cell, height, &occupied),
+            raster: Raster {
+                height,
+                ..on_obstacles
+            },
         }
     }
 
