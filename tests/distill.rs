@@ -1,8 +1,10 @@
 //! `xnav distill` end to end on a tiny configuration (the run folder, resuming, evaluating its
 //! checkpoint, one-line errors for bad inputs), and Nav-ACT's save → load.
 
+mod common;
+
+use common::xnav;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use xnav::config::DistillConfig;
 use xnav::embodiment::named;
 use xnav::nn::{device, NavAct, Normalizer};
@@ -10,18 +12,6 @@ use xnav::obs::{SensorLayout, UnifiedLayout};
 use xnav::policy::nav_act::{NavActMeta, FORMAT};
 use xnav::policy::{Embodiment, NavActPolicy, Policy};
 use xnav::run::checkpoint::{save_json, save_weights};
-
-fn xnav(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("xnav-distill-{}-{name}", std::process::id()));

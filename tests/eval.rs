@@ -1,7 +1,9 @@
 //! The evaluation: geodesic path lengths, the protocol's trials, reproducible figures, and the
 //! command line's answers to unknown robots and broken URDFs.
 
-use std::process::Command;
+mod common;
+
+use common::xnav;
 use xnav::config::{DwaConfig, WheelConfig};
 use xnav::embodiment::{named, UrdfBody, WheeledShape};
 use xnav::env::RaySource;
@@ -191,18 +193,6 @@ fn a_urdf_gives_mass_from_inertials_and_footprint_from_collisions() {
     // The wheel sticks out: y from -0.18 to 0.22.
     assert!((b.width - 0.40).abs() < 1e-4, "{}", b.width);
     assert!((b.height - 0.20).abs() < 1e-4, "{}", b.height);
-}
-
-fn xnav(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
 }
 
 fn scratch(name: &str, text: &str) -> String {

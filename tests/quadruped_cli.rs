@@ -1,20 +1,10 @@
 //! The quadruped commands: `xnav bench sim --robot quadruped`, `xnav preview --quadruped`,
 //! `xnav preview --robot NAME --side` and `xnav robots`, and their one-line errors.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn xnav(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use common::xnav;
+use std::path::PathBuf;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("xnav-quad-cli-{}", std::process::id()));

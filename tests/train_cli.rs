@@ -1,20 +1,10 @@
 //! `xnav train-expert` end to end on a tiny configuration: the run folder it writes, resuming
 //! from its checkpoint, and one-line errors for bad inputs.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn xnav(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use common::xnav;
+use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("xnav-train-{}-{name}", std::process::id()));
