@@ -109,17 +109,13 @@ pub fn trot_actions(layout: &QuadLayout, obs: &[f32], actions: &mut [f32]) {
 }
 
 /// Builds `cfg.env.num_envs` quadruped envs of the configured size class on subfields of
-/// `kind` (one per level) and times `steps` control steps of all of them, trotting.
-pub fn quadruped_sim(
-    cfg: &QuadrupedConfig,
-    kind: TerrainKind,
-    steps: usize,
-    rays: bool,
-) -> Result<SimBench> {
+/// `kind` (one per level) and times `steps` control steps of all of them, trotting, with the
+/// fast rays.
+pub fn quadruped_sim(cfg: &QuadrupedConfig, kind: TerrainKind, steps: usize) -> Result<SimBench> {
     let t0 = Instant::now();
     let grid = Arc::new(HardGrid::of_kind(&cfg.terrain, &cfg.hard_terrain, kind));
     let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
-    let mut env = QuadrupedEnv::new(cfg, grid, bodies, rays)?;
+    let mut env = QuadrupedEnv::new(cfg, grid, bodies, true)?;
     let build_s = t0.elapsed().as_secs_f64();
     let n = env.num_envs();
     let mut actions = vec![0.0f32; JOINTS * n];
@@ -150,7 +146,7 @@ pub fn quadruped_sim(
         envs: n,
         steps,
         threads: rayon::current_num_threads(),
-        rays: if rays { "fast" } else { "off" },
+        rays: "fast",
         control_dt: cfg.env.control_dt,
         physics_substeps: cfg.env.physics_substeps,
         substep_mode: cfg.env.substep_mode,

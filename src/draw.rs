@@ -2,12 +2,23 @@
 //! obstacles, and bodies' footprints.
 
 use crate::embodiment::{WheeledBody, WheeledShape};
-use crate::terrain::{Obstacle, ObstacleShape, Subfield};
+use crate::error::Error;
+use crate::terrain::{Obstacle, ObstacleShape, Raster, Subfield};
 use plotters::prelude::*;
+use std::fmt::Display;
+use std::path::Path;
 
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 pub type DrawResult<'a> =
     std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
+
+/// The error for a picture (`what`: "preview", "plot", ...) that could not be drawn into `out`.
+pub fn draw_failed<'p>(out: &'p Path, what: &'p str) -> impl Fn(&dyn Display) -> Error + 'p {
+    move |e| Error::Output {
+        file: out.to_path_buf(),
+        message: format!("cannot draw the {what}: {e}"),
+    }
+}
 
 /// Maps subfield coordinates of a field of edge `size` drawn `field_px` wide onto pixels.
 pub fn to_pixels(size: f32, field_px: i32) -> impl Fn(f32, f32) -> (i32, i32) + Copy {
@@ -17,21 +28,32 @@ pub fn to_pixels(size: f32, field_px: i32) -> impl Fn(f32, f32) -> (i32, i32) + 
 
 /// The height raster in grey, a frame, and every obstacle's outline, filling `root`.
 pub fn draw_field<'a>(root: &Area<'a>, field: &Subfield, field_px: i32) -> DrawResult<'a> {
-    let size = field.size();
+    draw_heights(root, &field.raster, field_px, |h| {
+        let g = (245.0 - 150.0 * h.min(1.0)) as u8;
+        RGBColor(g, g, g)
+    })?;
+    draw_obstacles(root, &field.obstacles, &to_pixels(field.size(), field_px))
+}
+
+/// Each pixel of a `field_px` square in `colour(height)` of the raster under it, and a frame.
+pub fn draw_heights<'a>(
+    root: &Area<'a>,
+    raster: &Raster,
+    field_px: i32,
+    colour: impl Fn(f32) -> RGBColor,
+) -> DrawResult<'a> {
+    let size = raster.size();
     let s = field_px as f32 / size;
     for py in 0..field_px {
         for px in 0..field_px {
             let (x, y) = ((px as f32 + 0.5) / s, size - (py as f32 + 0.5) / s);
-            let h = field.raster.height_at(x, y);
-            let g = (245.0 - 150.0 * h.min(1.0)) as u8;
-            root.draw_pixel((px, py), &RGBColor(g, g, g))?;
+            root.draw_pixel((px, py), &colour(raster.height_at(x, y)))?;
         }
     }
     root.draw(&Rectangle::new(
         [(0, 0), (field_px - 1, field_px - 1)],
         BLACK.stroke_width(1),
-    ))?;
-    draw_obstacles(root, &field.obstacles, &to_pixels(size, field_px))
+    ))
 }
 
 /// Each obstacle's outline in its shape's colour: boxes blue, pyramids orange, cylinders green.

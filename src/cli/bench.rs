@@ -1,8 +1,8 @@
 //! `xnav bench sim [--robot wheeled|quadruped] [--terrain flat|rough] --envs N --steps K
 //! [--camera] [--json]`, `xnav bench learner`
 
-use super::{wheel_config, ConfigArg};
-use xnav::config::{QuadrupedConfig, TerrainKind};
+use super::{config_or, ConfigArg};
+use xnav::config::{QuadrupedConfig, TerrainKind, WheelConfig};
 use xnav::env::RaySource;
 
 #[derive(clap::Subcommand)]
@@ -87,7 +87,7 @@ pub fn run(bench: Bench) -> anyhow::Result<()> {
 }
 
 fn learner(args: LearnerArgs) -> anyhow::Result<()> {
-    let mut cfg = wheel_config(args.config.config.as_deref())?;
+    let mut cfg = config_or(args.config.config.as_deref(), WheelConfig::shipped)?;
     if let Some(a) = args.activation {
         cfg.policy.activation = a;
     }
@@ -120,7 +120,7 @@ fn sim(args: SimArgs) -> anyhow::Result<()> {
                     "--terrain and --class apply to --robot quadruped only"
                 ));
             }
-            let mut cfg = wheel_config(args.config.as_deref())?;
+            let mut cfg = config_or(args.config.as_deref(), WheelConfig::shipped)?;
             cfg.env.num_envs = args.envs as usize;
             let rays = if args.camera {
                 RaySource::Camera
@@ -136,10 +136,7 @@ fn sim(args: SimArgs) -> anyhow::Result<()> {
                     "quadrupeds read the fast rays; --camera applies to --robot wheeled only"
                 ));
             }
-            let mut cfg: QuadrupedConfig = match args.config.as_deref() {
-                Some(p) => xnav::config::load(p)?,
-                None => QuadrupedConfig::shipped(),
-            };
+            let mut cfg = config_or(args.config.as_deref(), QuadrupedConfig::shipped)?;
             cfg.env.num_envs = args.envs as usize;
             if let Some(c) = args.class {
                 cfg.bodies.class = c;
@@ -148,7 +145,7 @@ fn sim(args: SimArgs) -> anyhow::Result<()> {
                 SimTerrain::Flat => TerrainKind::Flat,
                 SimTerrain::Rough => TerrainKind::Rough,
             };
-            xnav::bench::quadruped_sim(&cfg, kind, args.steps as usize, true)?
+            xnav::bench::quadruped_sim(&cfg, kind, args.steps as usize)?
         }
     };
     if args.json {

@@ -1,6 +1,7 @@
 //! `xnav distill --config configs/distill.toml [--out runs/NAME] [--iterations N]
 //! [--num-envs N] [--seed S] [--mode dagger|offline-bc] [--resume CKPT]`
 
+use super::config_or;
 use std::path::{Path, PathBuf};
 use xnav::config::DistillConfig;
 use xnav::distill::{distill, DistillOptions, Mode};
@@ -32,10 +33,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut cfg = match &args.config {
-        Some(p) => xnav::config::load(p)?,
-        None => DistillConfig::shipped(),
-    };
+    let mut cfg = config_or(args.config.as_deref(), DistillConfig::shipped)?;
     if let Some(n) = args.num_envs {
         cfg.dagger.num_envs = n as usize;
     }

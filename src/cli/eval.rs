@@ -1,7 +1,7 @@
 //! `xnav eval --robot jackal,dingo --policy xnav,wheel-expert,dwa [--trials N] [--json FILE]
 //! [--plot FILE.png]`
 
-use super::{wheel_config, ConfigArg};
+use super::{config_or, ConfigArg};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use xnav::config::{DwaConfig, InferenceMode, WheelConfig};
@@ -65,7 +65,7 @@ enum Rays {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let cfg = wheel_config(args.config.config.as_deref())?;
+    let cfg = config_or(args.config.config.as_deref(), WheelConfig::shipped)?;
     let robots: Vec<(String, RobotChoice)> = match &args.urdf {
         Some(path) => {
             let r = from_urdf(path, args.robot_config.as_deref())?;

@@ -12,7 +12,6 @@ mod train;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use xnav::config::WheelConfig;
 
 /// xnav: one navigation policy for many robot bodies (X-Nav, RA-L 2025), on a CPU.
 #[derive(Parser)]
@@ -80,11 +79,14 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// The wheeled configuration at `path`, or the shipped `configs/wheel.toml` without one.
-fn wheel_config(path: Option<&Path>) -> anyhow::Result<WheelConfig> {
+/// The configuration at `path`, or the shipped one (`WheelConfig::shipped`, ...) without one.
+fn config_or<T>(path: Option<&Path>, shipped: fn() -> T) -> anyhow::Result<T>
+where
+    T: serde::de::DeserializeOwned + xnav::config::Validate,
+{
     Ok(match path {
         Some(p) => xnav::config::load(p)?,
-        None => WheelConfig::shipped(),
+        None => shipped(),
     })
 }
 

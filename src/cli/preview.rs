@@ -2,9 +2,9 @@
 //! `xnav preview --quadruped`: the hard terrains and quadrupeds from the side;
 //! `xnav preview --robot go2 --side`: one quadruped's kinematic chain from the side.
 
-use super::wheel_config;
+use super::config_or;
 use std::path::PathBuf;
-use xnav::config::QuadrupedConfig;
+use xnav::config::{QuadrupedConfig, WheelConfig};
 use xnav::embodiment::named_quadruped;
 
 #[derive(clap::Args)]
@@ -36,13 +36,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let robot = named_quadruped(name)?;
         xnav::preview::draw_side(&robot.body, &args.out, 600)?;
     } else if args.quadruped {
-        let cfg: QuadrupedConfig = match args.config.as_deref() {
-            Some(p) => xnav::config::load(p)?,
-            None => QuadrupedConfig::shipped(),
-        };
+        let cfg = config_or(args.config.as_deref(), QuadrupedConfig::shipped)?;
         xnav::preview::draw_quadrupeds(&cfg, &args.out)?;
     } else {
-        let cfg = wheel_config(args.config.as_deref())?;
+        let cfg = config_or(args.config.as_deref(), WheelConfig::shipped)?;
         xnav::preview::draw(&cfg, &args.out)?;
     }
     println!("wrote {}", args.out.display());

@@ -1,8 +1,9 @@
 //! `xnav train-expert --config configs/wheel.toml [--out runs/NAME] [--iterations N]
 //! [--num-envs N] [--seed S] [--resume CKPT]`
 
-use super::{wheel_config, ConfigArg};
+use super::{config_or, ConfigArg};
 use std::path::PathBuf;
+use xnav::config::WheelConfig;
 use xnav::rl::{train, RunOptions};
 
 #[derive(clap::Args)]
@@ -27,7 +28,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut cfg = wheel_config(args.config.config.as_deref())?;
+    let mut cfg = config_or(args.config.config.as_deref(), WheelConfig::shipped)?;
     if let Some(n) = args.num_envs {
         cfg.env.num_envs = n as usize;
     }

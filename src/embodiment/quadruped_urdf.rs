@@ -6,7 +6,7 @@
 //! may not be rotated. Moments of inertia are read as their diagonal.
 
 use super::quadruped::{Inertial, Leg, QuadrupedBody, JOINTS, LEGS};
-use super::urdf::read_urdf;
+use super::urdf::{read_urdf, vec3};
 use crate::config::QuadrupedSidecar;
 use crate::error::{Error, Result};
 use rapier3d::math::Vector;
@@ -25,10 +25,6 @@ pub fn quadruped_from_urdf(
             source_name: source.to_string(),
             message,
         })
-}
-
-fn vec3(v: &urdf_rs::Vec3) -> Vector {
-    Vector::new(v.0[0] as f32, v.0[1] as f32, v.0[2] as f32)
 }
 
 struct Reader<'a> {

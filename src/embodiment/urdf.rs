@@ -146,10 +146,12 @@ fn pose(p: &Pose) -> Frame {
     let [r, pi, y] = p.rpy.0.map(|v| v as f32);
     let rot =
         Rotation::from_rotation_z(y) * Rotation::from_rotation_y(pi) * Rotation::from_rotation_x(r);
-    (
-        rot,
-        Vector::new(p.xyz.0[0] as f32, p.xyz.0[1] as f32, p.xyz.0[2] as f32),
-    )
+    (rot, vec3(&p.xyz))
+}
+
+/// A URDF vector in f32.
+pub(super) fn vec3(v: &urdf_rs::Vec3) -> Vector {
+    Vector::new(v.0[0] as f32, v.0[1] as f32, v.0[2] as f32)
 }
 
 fn compose((ra, ta): Frame, (rb, tb): Frame) -> Frame {

@@ -152,12 +152,13 @@ impl QuadrupedEnv {
             }
         }
         let s = &cfg.sensors;
+        let scan = HeightScan::new(&s.height_scan);
         let ctx = Context {
             cfg: cfg.clone(),
             ground: grid.fields.iter().map(ground_colliders).collect(),
             grid,
-            scan: HeightScan::new(&s.height_scan),
-            layout: QuadLayout::new(HeightScan::new(&s.height_scan).len()),
+            layout: QuadLayout::new(scan.len()),
+            scan,
             bodies,
             rays,
             noise: QuadNoise {

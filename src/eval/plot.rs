@@ -3,8 +3,8 @@
 //! one colour per robot.
 
 use super::run::Path;
-use crate::draw::{draw_field, to_pixels};
-use crate::error::{Error, Result};
+use crate::draw::{draw_failed, draw_field, to_pixels};
+use crate::error::Result;
 use crate::terrain::Subfield;
 use plotters::prelude::*;
 
@@ -20,10 +20,7 @@ const PALETTE: [RGBColor; 6] = [
 
 /// Draws `paths` (one list per robot) on `field` into the PNG `out`.
 pub fn draw(field: &Subfield, paths: &[Vec<Path>], out: &std::path::Path) -> Result<()> {
-    let fail = |e: &dyn std::fmt::Display| Error::Output {
-        file: out.to_path_buf(),
-        message: format!("cannot draw the plot: {e}"),
-    };
+    let fail = draw_failed(out, "plot");
     let root = BitMapBackend::new(out, (PX as u32, PX as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     draw_field(&root, field, PX).map_err(|e| fail(&e))?;

@@ -224,21 +224,23 @@ impl QuadrupedSim {
     /// One control step toward the joint targets `a`: the physics substeps of the config.
     pub fn step(&mut self, a: &[f32; JOINTS]) {
         let state = self.joint_state();
-        let (kp, kd, body) = (self.kp, self.kd, self.body.clone());
-        let mb = self.multibody_mut();
-        for (j, &target) in a.iter().enumerate() {
+        let (kp, kd, b) = (self.kp, self.kd, &self.body);
+        let caps: [f32; JOINTS] = std::array::from_fn(|j| {
             let (q, qd) = (state.q[j], state.qd[j]);
-            let tau = kp * (target - q) - kd * qd;
-            let limit = body.torque_limit[j];
+            let tau = kp * (a[j] - q) - kd * qd;
+            let limit = b.torque_limit[j];
             // Rapier reads a motor with zero stiffness and damping as a rigid lock; with no
             // gains there is no motor, so its force is capped at zero.
-            let cap = if kp <= 0.0 && kd <= 0.0 {
+            if kp <= 0.0 && kd <= 0.0 {
                 0.0
             } else if tau * qd > 0.0 {
-                limit * (1.0 - qd.abs() / body.velocity_limit[j]).clamp(0.0, 1.0)
+                limit * (1.0 - qd.abs() / b.velocity_limit[j]).clamp(0.0, 1.0)
             } else {
                 limit
-            };
+            }
+        });
+        let mb = self.multibody_mut();
+        for (j, (&target, &cap)) in a.iter().zip(&caps).enumerate() {
             let link = mb.link_mut(j + 1).expect("12 links");
             link.joint
                 .data

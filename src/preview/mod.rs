@@ -7,10 +7,10 @@
 //! per 0.8 m square, darker for heavier bodies.
 
 use crate::config::WheelConfig;
-use crate::draw::{draw_body, draw_field, to_pixels, Area, DrawResult};
+use crate::draw::{draw_body, draw_failed, draw_field, to_pixels, Area, DrawResult};
 use crate::embodiment::WheeledBody;
 use crate::env::{RaySource, VecEnv};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::obs::ray_bearing;
 use crate::terrain::Subfield;
 use plotters::prelude::*;
@@ -41,10 +41,7 @@ pub fn draw(cfg: &WheelConfig, out: &Path) -> Result<()> {
     let cell_px = field_px * levels.len() as i32 / GALLERY as i32;
     let width = levels.len() as i32 * (field_px + GAP) + GAP;
     let height = field_px + cell_px + 3 * GAP;
-    let fail = |e: &dyn std::fmt::Display| Error::Output {
-        file: out.to_path_buf(),
-        message: format!("cannot draw the preview: {e}"),
-    };
+    let fail = draw_failed(out, "preview");
     let root = BitMapBackend::new(out, (width as u32, height as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
 

@@ -9,7 +9,7 @@
 
 use super::{Sensors, GAP};
 use crate::config::QuadrupedConfig;
-use crate::draw::{draw_obstacles, to_pixels, Area, DrawResult};
+use crate::draw::{draw_failed, draw_heights, draw_obstacles, to_pixels, Area, DrawResult};
 use crate::embodiment::{
     is_front, named_quadruped, sample_quadruped, side, LegLayout, QuadrupedBody, LEGS,
 };
@@ -70,10 +70,7 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
     let columns = kinds.len().max(gallery.len()) as i32;
     let width = columns * (FIELD_PX.max(SIDE_PX) + GAP) + GAP;
     let height = FIELD_PX + SIDE_PX + 3 * GAP;
-    let fail = |e: &dyn std::fmt::Display| Error::Output {
-        file: out.to_path_buf(),
-        message: format!("cannot draw the preview: {e}"),
-    };
+    let fail = draw_failed(out, "preview");
     let root = BitMapBackend::new(out, (width as u32, height as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let step = FIELD_PX.max(SIDE_PX) + GAP;
@@ -97,10 +94,7 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
 /// Draws one body from its left side (x forward to the right, z up) in the default pose onto
 /// a fresh PNG file, `px` pixels square: `xnav preview --robot NAME --side`.
 pub fn draw_side(body: &QuadrupedBody, out: &Path, px: i32) -> Result<()> {
-    let fail = |e: &dyn std::fmt::Display| Error::Output {
-        file: out.to_path_buf(),
-        message: format!("cannot draw the preview: {e}"),
-    };
+    let fail = draw_failed(out, "preview");
     let root = BitMapBackend::new(out, (px as u32, px as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     side_view(&root, body, px).map_err(|e| fail(&e))?;
@@ -121,22 +115,10 @@ fn heat(t: f32) -> RGBColor {
 fn draw_hard_field<'a>(root: &Area<'a>, env: &QuadrupedEnv, i: usize) -> DrawResult<'a> {
     let field = &env.grid().fields[env.field(i)];
     let r = &field.raster;
-    let size = r.size();
     let lo = r.height.iter().cloned().fold(f32::INFINITY, f32::min);
     let hi = r.height.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-    let s = FIELD_PX as f32 / size;
-    for py in 0..FIELD_PX {
-        for px in 0..FIELD_PX {
-            let (x, y) = ((px as f32 + 0.5) / s, size - (py as f32 + 0.5) / s);
-            let t = (r.height_at(x, y) - lo) / (hi - lo).max(1e-3);
-            root.draw_pixel((px, py), &heat(t))?;
-        }
-    }
-    root.draw(&Rectangle::new(
-        [(0, 0), (FIELD_PX - 1, FIELD_PX - 1)],
-        BLACK.stroke_width(1),
-    ))?;
-    let to_px = to_pixels(size, FIELD_PX);
+    draw_heights(root, r, FIELD_PX, |h| heat((h - lo) / (hi - lo).max(1e-3)))?;
+    let to_px = to_pixels(r.size(), FIELD_PX);
     draw_obstacles(root, &field.obstacles, &to_px)?;
 
     let sim = env.sim(i);

@@ -4,7 +4,8 @@
 //! the panels and their ranges.
 
 use super::metrics::read_columns;
-use crate::error::{Error, Result};
+use crate::draw::draw_failed;
+use crate::error::Result;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -31,10 +32,7 @@ fn moving_average(points: &[(f32, f32)], window: usize) -> Vec<(f32, f32)> {
 
 /// Draws the columns `panels` of `metrics` (x: iteration) into the PNG `out`, top to bottom.
 pub fn draw_curve(metrics: &Path, panels: &[&str], out: &Path) -> Result<()> {
-    let fail = |e: &dyn std::fmt::Display| Error::Output {
-        file: out.to_path_buf(),
-        message: format!("cannot draw the learning curve: {e}"),
-    };
+    let fail = draw_failed(out, "learning curve");
     let cols = read_columns(metrics, panels)?;
     let root = BitMapBackend::new(out, (W, PANEL_H * panels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;

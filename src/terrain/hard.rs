@@ -46,7 +46,6 @@ impl HardField {
             cell: t.cell,
             centre: 0.5 * t.subfield_size,
         };
-        let level_ground = matches!(kind, TerrainKind::Flat | TerrainKind::Obstacles);
         let obstacles = match kind {
             TerrainKind::Obstacles | TerrainKind::RoughObstacles => obstacles(t, level, &mut rng),
             _ => Vec::new(),
@@ -70,7 +69,11 @@ impl HardField {
         HardField {
             kind,
             level,
-            obstacles: if level_ground { obstacles } else { Vec::new() },
+            obstacles: if is_level(kind) {
+                obstacles
+            } else {
+                Vec::new()
+            },
             raster: Raster {
                 height,
                 ..on_obstacles
@@ -81,7 +84,7 @@ impl HardField {
     /// Whether physics should build this field as a heightfield (else a half-space with the
     /// obstacles' colliders).
     pub fn is_heightfield(&self) -> bool {
-        !matches!(self.kind, TerrainKind::Flat | TerrainKind::Obstacles)
+        !is_level(self.kind)
     }
 
     /// Ground height at the subfield's centre, where bodies start.
@@ -89,6 +92,11 @@ impl HardField {
         let c = 0.5 * self.raster.size();
         self.raster.height_at(c, c)
     }
+}
+
+/// Whether `kind` is level ground (bare, or with obstacles standing on it).
+fn is_level(kind: TerrainKind) -> bool {
+    matches!(kind, TerrainKind::Flat | TerrainKind::Obstacles)
 }
 
 /// Cell geometry shared by the generators.
@@ -99,7 +107,7 @@ struct Grid {
 }
 
 impl Grid {
-    /// Cell `(i, j)`'s centre relative to the subfield's centre.
+    /// Cell `k`'s centre (column `k % n`, row `k / n`) relative to the subfield's centre.
     fn at(&self, k: usize) -> (f32, f32) {
         let (i, j) = (k % self.n, k / self.n);
         (

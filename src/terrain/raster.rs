@@ -38,12 +38,7 @@ impl Raster {
             }
         }
         let occupied: Vec<bool> = height.iter().map(|&h| h > threshold).collect();
-        Self::from_heights(n, cell, height, &occupied)
-    }
-
-    /// A raster of the given heights whose distance field measures from the `occupied` cells.
-    fn from_heights(n: usize, cell: f32, height: Vec<f32>, occupied: &[bool]) -> Self {
-        let dist: Vec<u8> = squared_edt(occupied, n, n)
+        let dist: Vec<u8> = squared_edt(&occupied, n, n)
             .into_iter()
             .map(|d2| d2.sqrt().min(255.0) as u8)
             .collect();
