@@ -182,7 +182,10 @@ pub struct LearnerBench {
 /// Times `epochs` single PPO epochs over a random rollout of the configured size
 /// (`env.num_envs × ppo.steps_per_env` samples in `ppo.minibatches` minibatches).
 pub fn learner(cfg: &WheelConfig, epochs: usize) -> LearnerBench {
-    let layout = ExpertLayout::wheeled(HeightScan::new(&cfg.sensors.height_scan).len());
+    let layout = ExpertLayout::wheeled(
+        HeightScan::new(&cfg.sensors.height_scan).len(),
+        cfg.sensors.route_hint,
+    );
     let dev = train_device();
     dev.seed(0);
     let model = ActorCritic::new(layout.len, WHEELED_ACTION, &cfg.policy, &dev);

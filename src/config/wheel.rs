@@ -90,6 +90,11 @@ pub struct SensorConfig {
     pub ground_threshold: f32,
     pub height_scan: HeightScanConfig,
     pub camera: CameraConfig,
+    /// The expert observes the privileged route hint, and its reward follows the route
+    /// (exploration along the route's direction, the goal kernel on the geodesic distance).
+    /// Defaults to off only so that checkpoints made before the key existed still load.
+    #[serde(default)]
+    pub route_hint: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

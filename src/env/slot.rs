@@ -10,8 +10,8 @@ use crate::sensors::{
 };
 use crate::task::curriculum::next_level;
 use crate::task::reward::{rest_of_goal, StepState, Terms};
-use crate::task::{at_rest, Episode, Outcome, SETTLE_STEPS};
-use crate::terrain::TerrainGrid;
+use crate::task::{rested_over, Episode, Outcome, SETTLE_STEPS};
+use crate::terrain::{RouteField, RouteHint, TerrainGrid};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
@@ -56,8 +56,10 @@ pub struct Slot {
     delay: usize,
     /// This episode's goal reward so far, as a share of its maximum.
     goal_share: f32,
-    /// Control steps the body has rested at the goal (training).
-    rest: u32,
+    /// The last `SETTLE_STEPS` poses, indexed by the episode step modulo `SETTLE_STEPS`.
+    poses: [(f32, f32, f32); SETTLE_STEPS as usize],
+    /// Geodesic distances to this episode's goal, for the privileged route hint.
+    route: RouteField,
 }
 
 impl Slot {
@@ -117,7 +119,8 @@ impl Slot {
             commands: [(0.0, 0.0); MAX_DELAY + 1],
             delay: 0,
             goal_share: 0.0,
-            rest: 0,
+            poses: [(0.0, 0.0, 0.0); SETTLE_STEPS as usize],
+            route: RouteField::default(),
         }
     }
 
@@ -186,10 +189,19 @@ impl Slot {
         self.delay = self.rng.random_range(lo..=hi).min(MAX_DELAY);
         self.commands = [(0.0, 0.0); MAX_DELAY + 1];
         self.sim.place(episode.start.0, episode.start.1, yaw);
+        let raster = &ctx.terrain.subfields[self.subfield].raster;
+        self.route
+            .build(raster, self.sim.body().radius(), episode.goal);
         self.episode = episode;
         self.finished = false;
         self.goal_share = 0.0;
-        self.rest = 0;
+        self.poses = [(episode.start.0, episode.start.1, yaw); SETTLE_STEPS as usize];
+    }
+
+    /// The route hint at the base's position.
+    fn hint(&self) -> RouteHint {
+        let (x, y, _) = self.sim.pose();
+        self.route.hint((x, y))
     }
 
     /// One control step; when the episode ends, starts the next or finishes the trial.
@@ -233,26 +245,30 @@ impl Slot {
             };
             let distance = self.episode.distance_to_goal((x, y));
             let (gx, gy) = (self.episode.goal.0 - x, self.episode.goal.1 - y);
-            let to_goal = if distance > 1e-6 {
-                (gx / distance, gy / distance)
+            let (to_goal, route_distance) = if ctx.cfg.sensors.route_hint {
+                let h = self.hint();
+                (h.direction, h.remaining)
+            } else if distance > 1e-6 {
+                ((gx / distance, gy / distance), distance)
             } else {
-                (0.0, 0.0)
+                ((0.0, 0.0), distance)
             };
             let (vx, vy, wz) = self.sim.velocity();
             let (s, c) = yaw.sin_cos();
             let dt = ctx.cfg.env.control_dt;
             let tolerance = ctx.cfg.task.goal_tolerance;
-            self.rest = if at_rest(distance, vx, wz, tolerance) {
-                self.rest + 1
-            } else {
-                0
-            };
-            if outcome == Outcome::Running && self.rest >= SETTLE_STEPS {
+            let k = self.episode.step as usize % SETTLE_STEPS as usize;
+            let then = std::mem::replace(&mut self.poses[k], (x, y, yaw));
+            let rested = self.episode.step >= SETTLE_STEPS
+                && rested_over(then, (x, y, yaw), SETTLE_STEPS as f32 * dt)
+                && distance <= tolerance;
+            if outcome == Outcome::Running && rested {
                 outcome = Outcome::Settled;
                 info.outcome = outcome;
             }
             let state = StepState {
                 distance,
+                route_distance,
                 velocity: (c * vx - s * vy, s * vx + c * vy),
                 yaw_rate: wz,
                 to_goal,
@@ -332,6 +348,14 @@ impl Slot {
                 cam.unify.convert(&cam.depth, &mut row[l.rays.clone()]);
             }
         }
+        let hint = self.route.hint((pose.0, pose.1));
+        let (sy, cy) = pose.2.sin_cos();
+        let (dx, dy) = hint.direction;
+        row[l.route.clone()].copy_from_slice(&[
+            hint.remaining,
+            cy * dx + sy * dy,
+            -sy * dx + cy * dy,
+        ]);
         let scan = &mut row[l.height_scan.clone()];
         ctx.scan.measure(raster, pose, scan);
         let noise = ctx.cfg.domain_rand.height_scan_noise;

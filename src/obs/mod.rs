@@ -46,7 +46,9 @@ pub fn ray_bin(bearing: f32) -> Option<usize> {
 
 /// What the vectorised environment writes per env and control step, one row of `len` floats:
 /// proprioception, the goal in the base frame, the reference speed, the remaining time
-/// λ_t = 1 − t/T, the 128 unified rays, and the privileged height scan.
+/// λ_t = 1 − t/T, the 128 unified rays, the privileged height scan and the privileged route
+/// hint (`ROUTE_HINT` numbers: the remaining geodesic path length, m, and the unit direction
+/// of the shortest path in the base frame, from `terrain::RouteField`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SensorLayout {
     pub proprio: Range<usize>,
@@ -55,8 +57,12 @@ pub struct SensorLayout {
     pub time_left: usize,
     pub rays: Range<usize>,
     pub height_scan: Range<usize>,
+    pub route: Range<usize>,
     pub len: usize,
 }
+
+/// The route hint: remaining geodesic length and the route's direction in the base frame.
+pub const ROUTE_HINT: usize = 3;
 
 impl SensorLayout {
     /// The wheeled layout with a height scan of `scan_points` points.
@@ -67,7 +73,8 @@ impl SensorLayout {
         let time_left = v_ref + 1;
         let rays = time_left + 1..time_left + 1 + RAYS;
         let height_scan = rays.end..rays.end + scan_points;
-        let len = height_scan.end;
+        let route = height_scan.end..height_scan.end + ROUTE_HINT;
+        let len = route.end;
         SensorLayout {
             proprio,
             goal,
@@ -75,6 +82,7 @@ impl SensorLayout {
             time_left,
             rays,
             height_scan,
+            route,
             len,
         }
     }
@@ -87,7 +95,8 @@ pub const EMBODIMENT: usize = 4;
 
 /// The expert's observation (paper §IV-A1):
 /// o_t = [a_{t−1}, o_prio, v_ref, l_g (base frame), λ_t, o_embod (mass, length, width, height),
-/// o_scan (height scan)].
+/// o_scan (height scan)], and where the configuration asks for it the privileged route hint
+/// (not in the paper; absent from checkpoints made before it existed).
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ExpertLayout {
     pub last_action: Range<usize>,
@@ -97,12 +106,15 @@ pub struct ExpertLayout {
     pub time_left: usize,
     pub embodiment: Range<usize>,
     pub height_scan: Range<usize>,
+    #[serde(default)]
+    pub route: Option<Range<usize>>,
     pub len: usize,
 }
 
 impl ExpertLayout {
-    /// The wheeled expert's layout with a height scan of `scan_points` points.
-    pub fn wheeled(scan_points: usize) -> Self {
+    /// The wheeled expert's layout with a height scan of `scan_points` points, and the route
+    /// hint after it if `route`.
+    pub fn wheeled(scan_points: usize, route: bool) -> Self {
         let last_action = 0..WHEELED_ACTION;
         let proprio = last_action.end..last_action.end + WHEELED_PROPRIO;
         let v_ref = proprio.end;
@@ -110,7 +122,8 @@ impl ExpertLayout {
         let time_left = goal.end;
         let embodiment = time_left + 1..time_left + 1 + EMBODIMENT;
         let height_scan = embodiment.end..embodiment.end + scan_points;
-        let len = height_scan.end;
+        let route = route.then(|| height_scan.end..height_scan.end + ROUTE_HINT);
+        let len = route.as_ref().map_or(height_scan.end, |r| r.end);
         ExpertLayout {
             last_action,
             proprio,
@@ -119,6 +132,7 @@ impl ExpertLayout {
             time_left,
             embodiment,
             height_scan,
+            route,
             len,
         }
     }
@@ -140,6 +154,9 @@ impl ExpertLayout {
         out[self.time_left] = row[sensors.time_left];
         out[self.embodiment.clone()].copy_from_slice(&body);
         out[self.height_scan.clone()].copy_from_slice(&row[sensors.height_scan.clone()]);
+        if let Some(route) = &self.route {
+            out[route.clone()].copy_from_slice(&row[sensors.route.clone()]);
+        }
     }
 }
 
@@ -155,13 +172,14 @@ mod tests {
         assert_eq!((l.v_ref, l.time_left), (4, 5));
         assert_eq!(l.rays, 6..134);
         assert_eq!(l.height_scan, 134..321);
-        assert_eq!(l.len, 321);
+        assert_eq!(l.route, 321..324);
+        assert_eq!(l.len, 324);
     }
 
     #[test]
     fn expert_layout_takes_each_field_from_its_place() {
-        let l = ExpertLayout::wheeled(3);
-        assert_eq!(l.len, 2 + 2 + 1 + 2 + 1 + 4 + 3);
+        let l = ExpertLayout::wheeled(3, true);
+        assert_eq!(l.len, 2 + 2 + 1 + 2 + 1 + 4 + 3 + 3);
         let s = SensorLayout::wheeled(3);
         let row: Vec<f32> = (0..s.len).map(|i| i as f32).collect();
         let mut out = vec![0.0; l.len];
@@ -173,6 +191,8 @@ mod tests {
         assert_eq!(out[l.time_left], 5.0);
         assert_eq!(&out[l.embodiment.clone()], &[10.0, 0.4, 0.3, 0.2]);
         assert_eq!(&out[l.height_scan.clone()], &[134.0, 135.0, 136.0]);
+        assert_eq!(&out[l.route.clone().unwrap()], &[137.0, 138.0, 139.0]);
+        assert_eq!(ExpertLayout::wheeled(3, false).len, l.len - 3);
     }
 
     #[test]

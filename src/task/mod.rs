@@ -41,8 +41,29 @@ pub const SETTLE_STEPS: u32 = 50;
 /// Whether a robot `distance` from its goal with forward speed `v` and yaw rate `w` rests at
 /// the goal: within `tolerance`, below 0.05 m/s and 0.05 rad/s.
 pub fn at_rest(distance: f32, v: f32, w: f32, tolerance: f32) -> bool {
-    distance <= tolerance && v.abs() < 0.05 && w.abs() < 0.05
+    distance <= tolerance && v.abs() < REST_SPEED && w.abs() < REST_YAW_RATE
 }
+
+/// Whether a body that moved from pose `then` to `now` (each `(x, y, yaw)`) over `window_s`
+/// seconds rested on average: its mean speed and mean yaw rate over the window below the
+/// thresholds of `at_rest`. Training reads this, not the instantaneous speed, because the
+/// exploration noise of a stochastic policy keeps the instantaneous speed above them while
+/// its mean command rests; the noise averages out over the window.
+pub fn rested_over(then: (f32, f32, f32), now: (f32, f32, f32), window_s: f32) -> bool {
+    let moved = (now.0 - then.0).hypot(now.1 - then.1);
+    let turned = wrap_angle(now.2 - then.2).abs();
+    moved < REST_SPEED * window_s && turned < REST_YAW_RATE * window_s
+}
+
+/// The smallest absolute angle equal to `a`, in [−π, π).
+pub fn wrap_angle(a: f32) -> f32 {
+    use std::f32::consts::PI;
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
+/// The speed, m/s, and yaw rate, rad/s, below which a body rests.
+pub const REST_SPEED: f32 = 0.05;
+pub const REST_YAW_RATE: f32 = 0.05;
 
 impl Episode {
     /// A new episode on `subfield` from `start`, for a body of top speed `max_speed`.
@@ -89,5 +110,22 @@ impl Episode {
         } else {
             Outcome::Running
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resting_over_a_window_is_judged_by_the_mean_motion() {
+        let then = (1.0, 1.0, 3.1);
+        // Jitter that returns near its start rests; a slow creep or a slow turn does not.
+        assert!(rested_over(then, (1.03, 0.98, 3.12), 1.0));
+        assert!(!rested_over(then, (1.06, 1.0, 3.1), 1.0));
+        assert!(!rested_over(then, (1.0, 1.0, 3.16), 1.0));
+        // Across ±π the turn is the short way round.
+        assert!(rested_over(then, (1.0, 1.0, -3.16), 1.0));
+        assert!((wrap_angle(3.0 * std::f32::consts::PI) + std::f32::consts::PI).abs() < 1e-5);
     }
 }

@@ -9,11 +9,15 @@ use crate::config::RewardConfig;
 pub struct StepState {
     /// Distance to the goal after the step, m.
     pub distance: f32,
+    /// The distance the goal reward measures, m: the remaining geodesic route with the route
+    /// hint on, else `distance`.
+    pub route_distance: f32,
     /// World-frame velocity of the base, m/s.
     pub velocity: (f32, f32),
     /// Yaw rate, rad/s.
     pub yaw_rate: f32,
-    /// Unit vector from the base to the goal (zero at the goal).
+    /// Unit vector from the base toward the goal (zero at the goal): along the route with the
+    /// route hint on, else the straight line.
     pub to_goal: (f32, f32),
     pub v_ref: f32,
     /// Seconds of the episode left after this step.
@@ -40,10 +44,10 @@ pub struct Terms {
 }
 
 /// Time-based goal reward (Rudin et al. 2022, eq. 1): (1/T_r) · 1/(1 + d²) during the last
-/// T_r seconds, zero before.
+/// T_r seconds, zero before; d is `route_distance`.
 pub fn goal(s: &StepState, window_s: f32) -> f32 {
     if s.time_left_s < window_s {
-        1.0 / (window_s * (1.0 + s.distance * s.distance))
+        1.0 / (window_s * (1.0 + s.route_distance * s.route_distance))
     } else {
         0.0
     }
@@ -53,7 +57,7 @@ pub fn goal(s: &StepState, window_s: f32) -> f32 {
 /// rest of the episode would earn: paid at once when settling ends the episode early, so that
 /// ending it costs nothing.
 pub fn rest_of_goal(s: &StepState, window_s: f32) -> f32 {
-    s.time_left_s.min(window_s) / (window_s * (1.0 + s.distance * s.distance))
+    s.time_left_s.min(window_s) / (window_s * (1.0 + s.route_distance * s.route_distance))
 }
 
 /// Exploration bias (Rudin et al. 2022): the velocity towards the goal as a share of the
@@ -135,6 +139,7 @@ mod tests {
     fn state() -> StepState {
         StepState {
             distance: 3.0,
+            route_distance: 3.0,
             velocity: (0.6, 0.0),
             to_goal: (1.0, 0.0),
             v_ref: 0.6,
@@ -152,6 +157,7 @@ mod tests {
         let mut s = state();
         assert_eq!(goal(&s, 1.0), 0.0);
         s.distance = 0.0;
+        s.route_distance = 0.0;
         s.velocity = (0.0, 0.0);
         let total: f32 = (0..50)
             .map(|k| {
@@ -168,6 +174,7 @@ mod tests {
         let dt = 0.02;
         let mut s = state();
         s.distance = 0.2;
+        s.route_distance = 0.2;
         s.velocity = (0.0, 0.0);
         s.time_left_s = 6.0;
         let per_step = Terms::of(&s, &cfg).reward(&cfg, false, dt);

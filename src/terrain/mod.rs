@@ -10,6 +10,7 @@ mod hard;
 mod obstacle;
 mod raster;
 mod reach;
+mod route;
 
 pub use edt::squared_edt;
 pub use generate::difficulty;
@@ -17,6 +18,7 @@ pub use grid_path::grid_astar;
 pub use hard::{HardField, HardGrid};
 pub use obstacle::{Obstacle, ObstacleShape};
 pub use raster::Raster;
+pub use route::{RouteField, RouteHint};
 
 use crate::config::TerrainConfig;
 use rand::{Rng, SeedableRng};
