@@ -11,7 +11,7 @@
 //! that route, so the planner does not stall in front of an obstacle between it and the goal.
 
 use super::costmap::Costmap;
-use super::{Embodiment, Policy};
+use super::{wrap_angle, Embodiment, Policy};
 use crate::config::DwaConfig;
 use crate::obs::{ray_directions, SensorLayout, RAYS, RAY_MAX};
 use rayon::prelude::*;
@@ -88,11 +88,6 @@ impl Policy for Dwa {
     }
 }
 
-/// The smallest absolute angle equal to `a`.
-fn wrap(a: f32) -> f32 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
-}
-
 impl State {
     fn step(&mut self, cfg: &DwaConfig, l: &SensorLayout, row: &[f32], dt: f32) -> (f32, f32) {
         let (v, w) = (row[l.proprio.start], row[l.proprio.start + 1]);
@@ -101,7 +96,7 @@ impl State {
         self.pose = (
             x + v * dt * mid.cos(),
             y + v * dt * mid.sin(),
-            wrap(th + w * dt),
+            wrap_angle(th + w * dt),
         );
         self.since_plan += dt;
         self.since_route += dt;
@@ -194,7 +189,7 @@ impl State {
                     continue;
                 };
                 let to_goal = (goal.1 - end.1).atan2(goal.0 - end.0);
-                let heading = 1.0 - wrap(to_goal - end.2).abs() / PI;
+                let heading = 1.0 - wrap_angle(to_goal - end.2).abs() / PI;
                 let clear = clearance.min(cfg.clearance_cap_m) / cfg.clearance_cap_m;
                 let speed = v / v_cap;
                 let gained = (d0 - (goal.0 - end.0).hypot(goal.1 - end.1)) / (v_cap * horizon);
@@ -209,7 +204,7 @@ impl State {
             }
         }
         best.unwrap_or_else(|| {
-            let bearing = wrap((goal.1 - y).atan2(goal.0 - x) - th);
+            let bearing = wrap_angle((goal.1 - y).atan2(goal.0 - x) - th);
             (0.0, bearing.signum() * b.max_ang_vel.min(w0.abs() + dw))
         })
     }

@@ -23,6 +23,12 @@ pub struct Embodiment {
     pub ray_origin: (f32, f32),
 }
 
+/// The angle in [−π, π) equal to `a` (modulo 2π).
+pub fn wrap_angle(a: f32) -> f32 {
+    use std::f32::consts::PI;
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
 /// Observation rows in, one command `(v, ω)` per env out.
 pub trait Policy: Send {
     /// How reports name it.
