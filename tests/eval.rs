@@ -1,5 +1,6 @@
-//! The evaluation: geodesic path lengths, the protocol's trials, reproducible figures, and the
-//! command line's answers to unknown robots and broken URDFs.
+//! The evaluation: geodesic path lengths, the protocol's trials, reproducible figures, the
+//! oracle's ceiling, trial classes, and the command line's answers to unknown robots and broken
+//! URDFs.
 
 mod common;
 
@@ -7,7 +8,9 @@ use common::xnav;
 use xnav::config::{DwaConfig, WheelConfig};
 use xnav::embodiment::{named, UrdfBody, WheeledShape};
 use xnav::env::RaySource;
-use xnav::eval::{evaluate, CameraChoice, FreeMap, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
+use xnav::eval::{
+    evaluate, CameraChoice, FreeMap, Oracle, Protocol, RobotChoice, TrialClass, LAYOUTS, MAX_STEPS,
+};
 use xnav::policy::Dwa;
 use xnav::terrain::{Obstacle, ObstacleShape, Raster};
 
@@ -154,6 +157,106 @@ fn dwa_reaches_a_goal_in_the_open() {
     .unwrap();
     assert_eq!(s[0].sr, 1.0, "{:?}", s[0]);
     assert!(s[0].spl > 0.8, "{:?}", s[0]);
+}
+
+fn jackal_and_random() -> Vec<(String, RobotChoice)> {
+    vec![
+        (
+            "jackal".to_string(),
+            RobotChoice::Named(named("jackal").unwrap()),
+        ),
+        ("random-wheeled".to_string(), RobotChoice::RandomWheeled),
+    ]
+}
+
+#[test]
+fn the_oracle_reaches_and_rests_at_every_goal_in_the_open() {
+    let mut open = WheelConfig::shipped();
+    open.terrain.obstacles.count = [0, 0];
+    let s = evaluate(
+        &open,
+        &protocol(20),
+        &jackal_and_random(),
+        &mut Oracle::new(),
+        RaySource::Off,
+        None,
+    )
+    .unwrap();
+    for s in &s {
+        assert_eq!(s.sr, 1.0, "{s:?}");
+        // Every trial ended early, at rest inside the tolerance.
+        assert_eq!(s.classes[&TrialClass::SuccessRested], 1.0, "{s:?}");
+        // It stops short of the goal, so its path is at most the straight line: 1.000 when
+        // written.
+        assert!(s.spl > 0.98, "{s:?}");
+        assert_eq!(s.collisions_per_trial, 0.0, "{s:?}");
+    }
+}
+
+#[test]
+fn the_oracle_succeeds_on_most_trials_of_the_densest_level() {
+    let cfg = WheelConfig::shipped();
+    let s = evaluate(
+        &cfg,
+        &protocol(100),
+        &jackal_and_random(),
+        &mut Oracle::new(),
+        RaySource::Off,
+        None,
+    )
+    .unwrap();
+    let last = cfg.terrain.rows - 1;
+    for s in &s {
+        // When written: level 5 (16 of these trials) 0.94 on the Jackal and 0.88 on random
+        // bodies, 0.99 and 0.95 over all levels.
+        assert!(s.sr_per_level[&last] >= 0.7, "{s:?}");
+        assert!(s.sr >= 0.85, "{s:?}");
+        assert!(s.spl >= 0.8 * s.sr, "{s:?}");
+    }
+}
+
+#[test]
+fn every_trial_has_a_class_and_the_report_lists_them_per_level() {
+    let json = scratch("classes.json", "");
+    let (code, out, err) = xnav(&[
+        "eval",
+        "--robot",
+        "create3",
+        "--policy",
+        "oracle,dwa",
+        "--trials",
+        "12",
+        "--rays",
+        "fast",
+        "--json",
+        &json,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("oracle on create3, per level"), "{out}");
+    assert!(
+        out.contains("success_rested") && out.contains("oscillating"),
+        "{out}"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["settings"]["rays"][0], "none");
+    for r in doc["results"].as_array().unwrap() {
+        let shares = |c: &serde_json::Value| -> f64 {
+            let c = c.as_object().unwrap();
+            assert_eq!(c.len(), TrialClass::ALL.len());
+            c.values().map(|v| v.as_f64().unwrap()).sum()
+        };
+        assert!((shares(&r["classes"]) - 1.0).abs() < 1e-9, "{r}");
+        for level in r["classes_per_level"].as_object().unwrap().values() {
+            assert!((shares(level) - 1.0).abs() < 1e-9, "{r}");
+        }
+        let rested = r["classes"]["success_rested"].as_f64().unwrap();
+        let unrested = r["classes"]["success_unrested"].as_f64().unwrap();
+        assert!(
+            (rested + unrested - r["sr"].as_f64().unwrap()).abs() < 1e-9,
+            "{r}"
+        );
+    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
-//! `xnav eval --robot jackal,dingo --policy xnav,wheel-expert,dwa [--trials N] [--json FILE]
-//! [--plot FILE.png]`
+//! `xnav eval --robot jackal,dingo --policy xnav,wheel-expert,dwa,oracle [--trials N]
+//! [--json FILE] [--plot FILE.png]`
 
 use super::{config_or, ConfigArg};
 use serde_json::json;
@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 use xnav::config::{DwaConfig, InferenceMode, WheelConfig};
 use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
 use xnav::env::RaySource;
-use xnav::eval::{evaluate, table, CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
+use xnav::eval::{
+    evaluate, level_table, table, CameraChoice, Oracle, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
+};
 use xnav::policy::expert::SHIPPED;
 use xnav::policy::{nav_act, Dwa, Expert, NavActPolicy, Policy};
 use xnav::Error;
@@ -26,8 +28,9 @@ pub struct Args {
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
     /// Policies, comma-separated: `xnav` (the shipped Nav-ACT, distilled here and compiled in),
-    /// `wheel-expert` (the shipped PPO expert, compiled in), `dwa` (the classical baseline), or
-    /// a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
+    /// `wheel-expert` (the shipped PPO expert, compiled in), `dwa` (the classical baseline),
+    /// `oracle` (A* on the true map and pure pursuit from the true pose: the layouts' ceiling),
+    /// or a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
     /// an expert or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
     /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
     #[arg(long, value_delimiter = ',', default_value = "xnav")]
@@ -129,6 +132,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.infeasible, s.wall_s
         );
     }
+    for s in &summaries {
+        print!("\n{}", level_table(s));
+    }
     if let Some(path) = &args.json {
         let doc = json!({
             "settings": {
@@ -154,7 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `dwa`, the shipped expert, or a checkpoint (an expert's, whose height scan must match
+/// `dwa`, `oracle`, the shipped expert, or a checkpoint (an expert's, whose height scan must match
 /// `cfg`'s, or Nav-ACT's, told apart by the format in its metadata).
 fn load_policy(
     name: &str,
@@ -164,6 +170,9 @@ fn load_policy(
 ) -> anyhow::Result<Box<dyn Policy>> {
     if name == "dwa" {
         return Ok(Box::new(Dwa::new(dwa_cfg.clone())));
+    }
+    if name == "oracle" {
+        return Ok(Box::new(Oracle::new()));
     }
     if name == nav_act::SHIPPED || (name != SHIPPED && is_nav_act(Path::new(name))) {
         let mut policy = if name == nav_act::SHIPPED {

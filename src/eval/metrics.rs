@@ -2,6 +2,7 @@
 //! "On evaluation of embodied navigation agents": (1/N) Σ Sᵢ ℓᵢ / max(pᵢ, ℓᵢ)), collisions,
 //! time to goal and path length.
 
+use super::failure::TrialClass;
 use serde::Serialize;
 
 /// One trial's outcome.
@@ -21,7 +22,11 @@ pub struct TrialResult {
     pub time_to_goal: Option<f32>,
     pub final_distance: f32,
     pub out_of_bounds: bool,
+    /// Ended early, having rested at the goal for 1 s.
+    pub rested: bool,
     pub steps: u32,
+    /// Why it ended as it did (`failure`).
+    pub class: TrialClass,
 }
 
 impl TrialResult {

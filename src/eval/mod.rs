@@ -1,18 +1,22 @@
 //! `xnav eval`: the paper's protocol (§VI-A), success rate and SPL with geodesic shortest paths,
 //! for named robots, random bodies of the training distribution, or a user's URDF, against any
-//! `Policy`.
+//! `Policy` (the oracle among them), and the class of every trial's ending.
 
+pub mod failure;
 mod geodesic;
 mod metrics;
+mod oracle;
 mod plot;
 mod protocol;
 mod report;
 pub mod run;
 
+pub use failure::TrialClass;
 pub use geodesic::FreeMap;
 pub use metrics::{spl, success_rate, TrialResult};
+pub use oracle::Oracle;
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
-pub use report::{table, Summary};
+pub use report::{level_table, table, Summary};
 
 use crate::config::WheelConfig;
 use crate::env::RaySource;

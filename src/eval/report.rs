@@ -1,6 +1,7 @@
-//! What `xnav eval` reports: a summary per (policy, robot), the Table-I layout on stdout, and
-//! the JSON document.
+//! What `xnav eval` reports: a summary per (policy, robot), the Table-I layout on stdout, the
+//! table of trial classes per level, and the JSON document.
 
+use super::failure::TrialClass;
 use super::metrics::{mean, spl, success_rate, TrialResult};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -16,6 +17,12 @@ pub struct Summary {
     pub spl: f64,
     /// Success rate per curriculum level.
     pub sr_per_level: BTreeMap<usize, f64>,
+    /// SPL per curriculum level.
+    pub spl_per_level: BTreeMap<usize, f64>,
+    /// The share of trials in each class (`failure`), over all trials and per level; every
+    /// class is listed, 0 where no trial fell in it.
+    pub classes: BTreeMap<TrialClass, f64>,
+    pub classes_per_level: BTreeMap<usize, BTreeMap<TrialClass, f64>>,
     /// Share of trials with at least one contact, and contacts per trial.
     pub collision_rate: f64,
     pub collisions_per_trial: f64,
@@ -54,6 +61,9 @@ impl Summary {
             sr: success_rate(results),
             spl: spl(results),
             sr_per_level: levels.iter().map(|(l, r)| (*l, success_rate(r))).collect(),
+            spl_per_level: levels.iter().map(|(l, r)| (*l, spl(r))).collect(),
+            classes: class_shares(results),
+            classes_per_level: levels.iter().map(|(l, r)| (*l, class_shares(r))).collect(),
             collision_rate: mean(results.iter().map(|r| (r.collisions > 0) as u8 as f64)),
             collisions_per_trial: mean(results.iter().map(|r| r.collisions as f64)),
             time_to_goal_s: (!successes.is_empty()).then(|| mean(successes.into_iter())),
@@ -64,6 +74,42 @@ impl Summary {
             wall_s,
         }
     }
+}
+
+/// The share of `results` in each class.
+fn class_shares(results: &[TrialResult]) -> BTreeMap<TrialClass, f64> {
+    TrialClass::ALL
+        .iter()
+        .map(|&c| (c, mean(results.iter().map(|r| (r.class == c) as u8 as f64))))
+        .collect()
+}
+
+/// One summary per level: a row per level and one for all, with SR (%), SPL and the share of
+/// the row's trials in each class (%).
+pub fn level_table(s: &Summary) -> String {
+    let width = |c: TrialClass| c.name().len().max(6);
+    let mut out = format!(
+        "{} on {}, per level (classes in % of trials)\n",
+        s.policy, s.robot
+    );
+    out += &format!("{:<6} {:>6} {:>6}", "level", "SR %", "SPL");
+    for c in TrialClass::ALL {
+        out += &format!(" {:>w$}", c.name(), w = width(c));
+    }
+    out += "\n";
+    let rows = s
+        .classes_per_level
+        .iter()
+        .map(|(l, shares)| (l.to_string(), s.sr_per_level[l], s.spl_per_level[l], shares))
+        .chain([("all".to_string(), s.sr, s.spl, &s.classes)]);
+    for (label, sr, spl, shares) in rows {
+        out += &format!("{label:<6} {:>6.1} {spl:>6.3}", 100.0 * sr);
+        for c in TrialClass::ALL {
+            out += &format!(" {:>w$.1}", 100.0 * shares[&c], w = width(c));
+        }
+        out += "\n";
+    }
+    out
 }
 
 /// The paper's Table I: a row per policy, SR (%) and SPL per robot.

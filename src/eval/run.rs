@@ -1,11 +1,12 @@
 //! Running one robot's trials with a policy: all trials side by side in one `VecEnv`, each
 //! stepped until its time runs out, it leaves its layout, or it has settled at the goal.
 
+use super::failure::{classify, Ending, Trace};
 use super::geodesic::FreeMap;
 use super::metrics::TrialResult;
 use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
-use crate::policy::{Embodiment, Policy};
+use crate::policy::{Embodiment, Policy, Truth};
 use crate::task::{at_rest, Outcome, SETTLE_STEPS};
 use crate::terrain::TerrainGrid;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -72,8 +73,19 @@ pub fn run(
     let mut live = vec![true; n];
     let mut last = (0..n).map(|i| env.pose(i)).collect::<Vec<_>>();
     let mut touching = vec![false; n];
+    let mut traces = vec![Trace::new(cfg.env.control_dt); n];
     let mut actions = vec![0.0f32; 2 * n];
+    let subfields: Vec<usize> = trials.iter().map(|t| t.subfield).collect();
+    let goals: Vec<(f32, f32)> = trials.iter().map(|t| t.episode.goal).collect();
     while live.iter().any(|&l| l) {
+        if policy.reads_truth() {
+            policy.see(&Truth {
+                terrain: &grid,
+                subfields: &subfields,
+                goals: &goals,
+                poses: &last,
+            });
+        }
         policy.act(env.layout(), env.obs(), &live, &mut actions);
         env.step(&actions);
         for i in 0..n {
@@ -96,6 +108,7 @@ pub fn run(
                 r.time_to_goal = Some(r.steps as f32 * cfg.env.control_dt);
             }
             let (v, _, w) = env.velocity(i);
+            traces[i].record(pose, v, w, info.collided);
             settled[i] = if at_rest(distance, v, w, tolerance) {
                 settled[i] + 1
             } else {
@@ -111,6 +124,16 @@ pub fn run(
                 r.out_of_bounds = info.outcome == Outcome::OutOfBounds;
                 r.final_distance = distance;
                 r.success = !r.out_of_bounds && distance <= tolerance;
+                r.rested = settled[i] >= SETTLE_STEPS;
+                r.class = classify(
+                    Ending {
+                        out_of_bounds: r.out_of_bounds,
+                        success: r.success,
+                        rested: r.rested,
+                        reached: r.time_to_goal.is_some(),
+                    },
+                    &traces[i],
+                );
                 if !env.is_finished(i) {
                     env.finish(i);
                 }

@@ -1,5 +1,6 @@
 //! The one `Policy` trait through which the evaluator drives a batch of envs, and its kinds:
-//! the classical DWA baseline, the PPO expert and Nav-ACT.
+//! the classical DWA baseline, the PPO expert and Nav-ACT. (The evaluator's oracle, which reads
+//! the simulator's `Truth`, lives in `eval` beside the planner it shares with SPL.)
 
 mod costmap;
 mod dwa;
@@ -14,6 +15,7 @@ pub use temporal_ensemble::TemporalEnsemble;
 
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
+use crate::terrain::TerrainGrid;
 
 /// What a policy may know about each env's robot: its body (limits, footprint) and where its
 /// rays start in the base frame (the camera's horizontal position).
@@ -29,6 +31,16 @@ pub fn wrap_angle(a: f32) -> f32 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
+/// What the simulator knows and no robot sees: the layouts, each env's subfield and goal, and
+/// its true pose `(x, y, yaw)` in its subfield. The evaluator hands it over before every step
+/// to a policy that `reads_truth`.
+pub struct Truth<'a> {
+    pub terrain: &'a TerrainGrid,
+    pub subfields: &'a [usize],
+    pub goals: &'a [(f32, f32)],
+    pub poses: &'a [(f32, f32, f32)],
+}
+
 /// Observation rows in, one command `(v, ω)` per env out.
 pub trait Policy: Send {
     /// How reports name it.
@@ -37,6 +49,12 @@ pub trait Policy: Send {
     fn reads_rays(&self) -> bool {
         true
     }
+    /// Whether it reads the simulator's `Truth` (only the evaluator's oracle does).
+    fn reads_truth(&self) -> bool {
+        false
+    }
+    /// The truth before the next `act`, for a policy that `reads_truth`.
+    fn see(&mut self, _truth: &Truth) {}
     /// Forgets all state: a new batch of envs with these robots, stepped every `control_dt`.
     fn reset(&mut self, robots: &[Embodiment], control_dt: f32);
     /// Writes the commands for every env whose `live` flag is set; `obs` holds one row per env
