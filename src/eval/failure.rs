@@ -8,19 +8,22 @@
 //!   (the trial ended early).
 //! - `success_unrested`: within the tolerance at the time-out, never having rested 1 s.
 //! - `arrived_left`: within the tolerance at some time, outside it at the time-out.
+//!
 //! The rest timed out without ever reaching the goal, and are told apart by their last seconds:
-//! - `collision_stopped`: in contact with an obstacle on at least `CONTACT_SHARE` of the
-//!   control steps of the last `CONTACT_S`.
-//! - `circling`: over the last `CIRCLING_S` it drove at least `CIRCLING_PATH_M`, its net
-//!   displacement was at most `CIRCLING_RATIO` of that path, and its heading turned at least
-//!   one full turn net in one direction.
-//! - `oscillating`: a net displacement under `STUCK_DISPLACEMENT_M` over the last `STUCK_S`,
-//!   with at least `REVERSALS` sign changes of its forward velocity (each side beyond
-//!   ±`V_MOVING`) or of its yaw rate (beyond ±`W_TURNING`): back and forth in front of an
-//!   obstacle.
+//! - `collision_stopped`: in contact with an obstacle on at least `CONTACT_SHARE` (half) of the
+//!   control steps of the last `CONTACT_S` (3 s).
+//! - `circling`: over the last `CIRCLING_S` (10 s) it drove at least `CIRCLING_PATH_M` (1 m),
+//!   its net displacement was at most `CIRCLING_RATIO` (a quarter) of that path, and its
+//!   heading turned at least one full turn net in one direction.
+//! - `oscillating`: a net displacement under `STUCK_DISPLACEMENT_M` (0.5 m) over the last
+//!   `STUCK_S` (5 s), with at least `REVERSALS` (4) sign changes of its forward velocity (each
+//!   side beyond ±`V_MOVING`, 0.05 m/s) or of its yaw rate (beyond ±`W_TURNING`, 0.2 rad/s):
+//!   back and forth in front of an obstacle.
 //! - `stuck`: a net displacement under `STUCK_DISPLACEMENT_M` over the last `STUCK_S`,
 //!   otherwise: stopped (or turning on the spot) in a pocket.
 //! - `wandering`: none of the above: still moving somewhere when the time ran out.
+//!
+//! Velocities are the body's true ones, sampled every `SAMPLE_STEPS` (5) control steps.
 
 use crate::policy::wrap_angle;
 use serde::Serialize;
@@ -360,13 +363,21 @@ mod tests {
         assert_eq!(classify(TIMED_OUT, &shuttle), TrialClass::Oscillating);
         // Turning left and right in place, every 0.5 s.
         let dither = trace(|s| {
-            let w = if (2.0 * s) as u32 % 2 == 0 { 1.0 } else { -1.0 };
+            let w = if ((2.0 * s) as u32).is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             ((5.0, 5.0, 0.3 * w), 0.0, w, false)
         });
         assert_eq!(classify(TIMED_OUT, &dither), TrialClass::Oscillating);
         // Noise inside the dead bands is no reversal: 0.05 m/s forward, ±0.1 rad/s.
         let creep = trace(|s| {
-            let w = if (2.0 * s) as u32 % 2 == 0 { 0.1 } else { -0.1 };
+            let w = if ((2.0 * s) as u32).is_multiple_of(2) {
+                0.1
+            } else {
+                -0.1
+            };
             ((1.0 + 0.05 * s, 5.0, 0.0), 0.04, w, false)
         });
         assert_eq!(classify(TIMED_OUT, &creep), TrialClass::Stuck);
