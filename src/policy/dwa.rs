@@ -11,7 +11,7 @@
 //! that route, so the planner does not stall in front of an obstacle between it and the goal.
 
 use super::costmap::Costmap;
-use super::{Embodiment, Policy};
+use super::{wrap_angle, Embodiment, Policy};
 use crate::config::DwaConfig;
 use crate::obs::{ray_directions, SensorLayout, RAYS, RAY_MAX};
 use crate::task::wrap_angle;
