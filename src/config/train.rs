@@ -43,6 +43,10 @@ pub struct NetConfig {
     pub critic_hidden: Vec<usize>,
     pub activation: ActivationKind,
     pub init_std: f32,
+    /// Normalised actions closer to zero than this command exactly zero (`policy::expert::
+    /// command`). Defaults to 0 only so that checkpoints made before the key existed load.
+    #[serde(default)]
+    pub action_deadband: f32,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -115,6 +119,11 @@ impl NetConfig {
             );
         }
         c.within("policy.init_std", self.init_std, 0.01, 10.0);
+        c.holds(
+            "policy.action_deadband",
+            (0.0..1.0).contains(&self.action_deadband),
+            "expected 0 <= value < 1",
+        );
     }
 }
 

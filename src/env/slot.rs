@@ -213,12 +213,18 @@ impl Slot {
             let b = self.sim.body();
             (b.max_lin_vel, b.max_ang_vel)
         };
+        // Motor noise on what is driven; a zero command holds the wheels still.
         let noise = ctx.cfg.domain_rand.action_noise;
         let cmd = if noise > 0.0 {
-            (
-                cmd.0 + max_v * noise * self.rng.random_range(-1.0..=1.0),
-                cmd.1 + max_w * noise * self.rng.random_range(-1.0..=1.0),
-            )
+            let mut noisy = |c: f32, max: f32| {
+                let e = max * noise * self.rng.random_range(-1.0..=1.0);
+                if c == 0.0 {
+                    0.0
+                } else {
+                    c + e
+                }
+            };
+            (noisy(cmd.0, max_v), noisy(cmd.1, max_w))
         } else {
             cmd
         };

@@ -14,7 +14,6 @@ use super::costmap::Costmap;
 use super::{wrap_angle, Embodiment, Policy};
 use crate::config::DwaConfig;
 use crate::obs::{ray_directions, SensorLayout, RAYS, RAY_MAX};
-use crate::task::wrap_angle;
 use rayon::prelude::*;
 use std::f32::consts::PI;
 

@@ -34,9 +34,18 @@ pub struct ExpertMeta {
     pub metrics: serde_json::Value,
 }
 
-/// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`.
-pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32)) -> (f32, f32) {
-    (a[0].clamp(-1.0, 1.0) * max_v, a[1].clamp(-1.0, 1.0) * max_w)
+/// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`; a
+/// component within `deadband` of zero commands exactly zero, so that a policy whose mean
+/// action is near zero brings the robot to rest instead of creeping.
+pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32), deadband: f32) -> (f32, f32) {
+    let share = |x: f32| {
+        if x.abs() < deadband {
+            0.0
+        } else {
+            x.clamp(-1.0, 1.0)
+        }
+    };
+    (share(a[0]) * max_v, share(a[1]) * max_w)
 }
 
 /// A trained expert driving a batch of envs.
@@ -168,7 +177,7 @@ impl Policy for Expert {
         let shares = self.shares(layout, obs, &live_rows, |i| (last[i], robots[i].0));
         for (a, &i) in shares.iter().zip(&live_rows) {
             last[i] = *a;
-            let (v, w) = command(*a, robots[i].1);
+            let (v, w) = command(*a, robots[i].1, self.meta.config.policy.action_deadband);
             actions[2 * i] = v;
             actions[2 * i + 1] = w;
         }

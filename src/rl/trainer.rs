@@ -155,7 +155,8 @@ impl Trainer {
                 let act = &r.actions[(base + i) * a..(base + i + 1) * a];
                 let clipped = [act[0].clamp(-1.0, 1.0), act[1].clamp(-1.0, 1.0)];
                 let body = self.env.body(i);
-                let (v, w) = command(clipped, (body.max_lin_vel, body.max_ang_vel));
+                let limits = (body.max_lin_vel, body.max_ang_vel);
+                let (v, w) = command(clipped, limits, self.cfg.policy.action_deadband);
                 commands[2 * i] = v;
                 commands[2 * i + 1] = w;
                 self.last_actions[i] = clipped;

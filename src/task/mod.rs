@@ -6,6 +6,7 @@ pub mod reward;
 
 use crate::config::TaskConfig;
 use crate::embodiment::uniform;
+use crate::policy::wrap_angle;
 use crate::terrain::Subfield;
 use rand::Rng;
 
@@ -53,12 +54,6 @@ pub fn rested_over(then: (f32, f32, f32), now: (f32, f32, f32), window_s: f32) -
     let moved = (now.0 - then.0).hypot(now.1 - then.1);
     let turned = wrap_angle(now.2 - then.2).abs();
     moved < REST_SPEED * window_s && turned < REST_YAW_RATE * window_s
-}
-
-/// The smallest absolute angle equal to `a`, in [−π, π).
-pub fn wrap_angle(a: f32) -> f32 {
-    use std::f32::consts::PI;
-    (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 /// The speed, m/s, and yaw rate, rad/s, below which a body rests.
