@@ -277,6 +277,7 @@ impl Slot {
                 route_distance,
                 velocity: (c * vx - s * vy, s * vx + c * vy),
                 yaw_rate: wz,
+                heading: (c, s),
                 to_goal,
                 v_ref: self.episode.v_ref,
                 time_left_s: (ctx.max_steps - self.episode.step.min(ctx.max_steps)) as f32 * dt,

@@ -16,6 +16,8 @@ pub struct StepState {
     pub velocity: (f32, f32),
     /// Yaw rate, rad/s.
     pub yaw_rate: f32,
+    /// Unit vector of the base's heading in the world frame.
+    pub heading: (f32, f32),
     /// Unit vector from the base toward the goal (zero at the goal): along the route with the
     /// route hint on, else the straight line.
     pub to_goal: (f32, f32),
@@ -71,19 +73,26 @@ fn speed(s: &StepState) -> f32 {
     s.velocity.0.hypot(s.velocity.1)
 }
 
-/// Stall penalty (Rudin et al. 2022): 1 while slower than 0.1 m/s away from the goal.
+/// Stall penalty (Rudin et al. 2022): 1 while slower than 0.1 m/s and turning slower than
+/// 0.25 rad/s away from the goal. Rudin's legged robots turn while they walk; a wheeled robot
+/// that turns on the spot toward its route is not stalled, and penalising it made the policy
+/// drive wide arcs instead.
 pub fn stall(s: &StepState) -> f32 {
-    (speed(s) < 0.1 && s.distance > s.tolerance) as u8 as f32
+    (speed(s) < 0.1 && s.yaw_rate.abs() < 0.25 && s.distance > s.tolerance) as u8 as f32
 }
 
 /// Tracking of the reference speed, |(|v| − v*)|/v_ref + c·|ω|, where the target speed
-/// v* = v_ref · min(1, d / 2d_tol) ramps down to zero at the goal and the closeness
-/// c = 1 − min(1, d / 2d_tol) asks for no turning there: the robot should come to rest at
-/// the goal. The absolute value (not a square) keeps pulling small residual speeds to zero.
+/// v* = v_ref · min(1, d / 2d_tol) · max(0, cos θ) ramps down to zero at the goal and with
+/// the angle θ between the heading and `to_goal`, and the closeness c = 1 − min(1, d / 2d_tol)
+/// asks for no turning at the goal: the robot should come to rest there. Without the cos θ
+/// factor, slowing down to turn cost as much as stopping, and the policy drove wide arcs
+/// and spiralled into its goals. The absolute value (not a square) keeps pulling small
+/// residual speeds to zero.
 pub fn tracking(s: &StepState) -> f32 {
     let v_ref = s.v_ref.max(1e-3);
     let ramp = (s.distance / (2.0 * s.tolerance)).min(1.0);
-    (speed(s) - v_ref * ramp).abs() / v_ref + (1.0 - ramp) * s.yaw_rate.abs()
+    let facing = (s.heading.0 * s.to_goal.0 + s.heading.1 * s.to_goal.1).max(0.0);
+    (speed(s) - v_ref * ramp * facing).abs() / v_ref + (1.0 - ramp) * s.yaw_rate.abs()
 }
 
 /// Collision penalty: 1 while touching an obstacle.
@@ -141,6 +150,7 @@ mod tests {
             distance: 3.0,
             route_distance: 3.0,
             velocity: (0.6, 0.0),
+            heading: (1.0, 0.0),
             to_goal: (1.0, 0.0),
             v_ref: 0.6,
             time_left_s: 10.0,
@@ -194,6 +204,9 @@ mod tests {
         assert_eq!(stall(&s), 0.0);
         s.velocity = (0.05, 0.0);
         assert_eq!(stall(&s), 1.0);
+        s.yaw_rate = 1.0;
+        assert_eq!(stall(&s), 0.0, "turning on the spot");
+        s.yaw_rate = 0.0;
         s.distance = 0.2;
         assert_eq!(stall(&s), 0.0);
     }
@@ -219,6 +232,20 @@ mod tests {
         assert_eq!(tracking(&at_goal), 0.5);
         at_goal.velocity = (0.3, 0.0);
         assert!((tracking(&at_goal) - 1.0).abs() < 1e-6);
+        let mut away = s;
+        away.heading = (-1.0, 0.0);
+        away.velocity = (0.0, 0.0);
+        assert_eq!(
+            tracking(&away),
+            0.0,
+            "turning toward the route costs no speed"
+        );
+        away.heading = (0.5, 0.75f32.sqrt());
+        away.velocity = (0.15, 0.75f32.sqrt() * 0.3);
+        assert!(
+            tracking(&away).abs() < 1e-6,
+            "half speed at 60 degrees off the route"
+        );
         let mut near = s;
         near.distance = 0.5;
         near.velocity = (0.3, 0.0);
