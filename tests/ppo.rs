@@ -17,6 +17,7 @@ fn net(hidden: Vec<usize>) -> NetConfig {
         critic_hidden: hidden,
         activation: ActivationKind::Relu,
         init_std: 0.5,
+        action_deadband: 0.0,
     }
 }
 
