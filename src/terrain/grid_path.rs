@@ -4,6 +4,23 @@
 
 use pathfinding::prelude::astar;
 
+/// The 8 moves between neighbouring cells, `(dx, dy, cost)` in hundredths of a cell.
+pub const MOVES: [(isize, isize, u32); 8] = [
+    (1, 0, 100),
+    (-1, 0, 100),
+    (0, 1, 100),
+    (0, -1, 100),
+    (1, 1, 141),
+    (1, -1, 141),
+    (-1, 1, 141),
+    (-1, -1, 141),
+];
+
+/// The index of cell `(x, y)` on a `w × h` row-major grid, or `None` off it.
+pub fn grid_cell(w: usize, h: usize, x: isize, y: isize) -> Option<usize> {
+    (x >= 0 && y >= 0 && x < w as isize && y < h as isize).then(|| y as usize * w + x as usize)
+}
+
 /// The cells of a shortest path from `start` to `goal` on a `w × h` row-major grid, both ends
 /// included; `weight(c)` is `None` for a blocked cell (the two ends are never blocked).
 pub fn grid_astar(
@@ -27,21 +44,9 @@ pub fn grid_astar(
     };
     let successors = |&c: &usize| {
         let (x, y) = ((c % w) as isize, (c / w) as isize);
-        let at = |a: isize, b: isize| {
-            (a >= 0 && b >= 0 && a < w as isize && b < h as isize)
-                .then(|| b as usize * w + a as usize)
-        };
+        let at = |a: isize, b: isize| grid_cell(w, h, a, b);
         let mut out = Vec::with_capacity(8);
-        for (dx, dy) in [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ] {
+        for (dx, dy, step) in MOVES {
             let Some(nb) = at(x + dx, y + dy) else {
                 continue;
             };
@@ -53,7 +58,7 @@ pub fn grid_astar(
                 }
             }
             if let Some(wt) = cost(nb) {
-                out.push((nb, if diagonal { 141 } else { 100 } * wt));
+                out.push((nb, step * wt));
             }
         }
         out

@@ -14,10 +14,10 @@ mod route;
 
 pub use edt::squared_edt;
 pub use generate::difficulty;
-pub use grid_path::grid_astar;
+pub use grid_path::{grid_astar, grid_cell, MOVES};
 pub use hard::{HardField, HardGrid};
 pub use obstacle::{Obstacle, ObstacleShape};
-pub use raster::Raster;
+pub use raster::{square_cell, Raster};
 pub use route::{RouteField, RouteHint};
 
 use crate::config::TerrainConfig;

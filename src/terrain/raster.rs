@@ -58,13 +58,7 @@ impl Raster {
     /// The cell holding `(x, y)`, or `None` off the raster.
     #[inline]
     pub fn cell_of(&self, x: f32, y: f32) -> Option<usize> {
-        let size = self.size();
-        if x >= 0.0 && y >= 0.0 && x < size && y < size {
-            let (i, j) = ((x / self.cell) as usize, (y / self.cell) as usize);
-            Some(j.min(self.n - 1) * self.n + i.min(self.n - 1))
-        } else {
-            None
-        }
+        square_cell(self.n, self.cell, x, y)
     }
 
     /// Distance from the centre of cell `c` to the nearest obstacle cell centre, m, at most
@@ -79,6 +73,19 @@ impl Raster {
     #[inline]
     pub fn height_at(&self, x: f32, y: f32) -> f32 {
         self.cell_of(x, y).map_or(0.0, |c| self.height[c])
+    }
+}
+
+/// The cell holding `(x, y)` on a square grid of `n × n` cells of edge `cell` (row-major, x
+/// fastest), or `None` off it.
+#[inline]
+pub fn square_cell(n: usize, cell: f32, x: f32, y: f32) -> Option<usize> {
+    let size = n as f32 * cell;
+    if x >= 0.0 && y >= 0.0 && x < size && y < size {
+        let (i, j) = ((x / cell) as usize, (y / cell) as usize);
+        Some(j.min(n - 1) * n + i.min(n - 1))
+    } else {
+        None
     }
 }
 

@@ -8,7 +8,7 @@
 //! obstacle, or a large body whose goal lies in a tight spot, still has a route, and routes
 //! keep the body's clearance wherever they can.
 
-use super::Raster;
+use super::{grid_cell, square_cell, Raster, MOVES};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -38,17 +38,6 @@ pub struct RouteHint {
     pub direction: (f32, f32),
 }
 
-const STEPS: [(isize, isize, u32); 8] = [
-    (1, 0, 100),
-    (-1, 0, 100),
-    (0, 1, 100),
-    (0, -1, 100),
-    (1, 1, 141),
-    (1, -1, 141),
-    (-1, 1, 141),
-    (-1, -1, 141),
-];
-
 impl RouteField {
     /// Recomputes the field for `goal` and a body of `radius` on `raster`, reusing its buffers.
     pub fn build(&mut self, raster: &Raster, radius: f32, goal: (f32, f32)) {
@@ -75,7 +64,7 @@ impl RouteField {
                 continue;
             }
             let (x, y) = ((c % n) as isize, (c / n) as isize);
-            for &(dx, dy, step) in &STEPS {
+            for &(dx, dy, step) in &MOVES {
                 let Some(nb) = at(n, x + dx, y + dy) else {
                     continue;
                 };
@@ -98,11 +87,7 @@ impl RouteField {
     }
 
     fn cell_of(&self, (x, y): (f32, f32)) -> Option<usize> {
-        let size = self.n as f32 * self.cell;
-        (x >= 0.0 && y >= 0.0 && x < size && y < size).then(|| {
-            let (i, j) = ((x / self.cell) as usize, (y / self.cell) as usize);
-            j.min(self.n - 1) * self.n + i.min(self.n - 1)
-        })
+        square_cell(self.n, self.cell, x, y)
     }
 
     fn centre(&self, c: usize) -> (f32, f32) {
@@ -151,7 +136,7 @@ impl RouteField {
                 break;
             }
             let (x, y) = ((c % self.n) as isize, (c / self.n) as isize);
-            let next = STEPS
+            let next = MOVES
                 .iter()
                 .filter_map(|&(dx, dy, _)| at(self.n, x + dx, y + dy))
                 .min_by_key(|&nb| self.cost[nb]);
@@ -173,7 +158,7 @@ impl RouteField {
 }
 
 fn at(n: usize, x: isize, y: isize) -> Option<usize> {
-    (x >= 0 && y >= 0 && (x as usize) < n && (y as usize) < n).then(|| y as usize * n + x as usize)
+    grid_cell(n, n, x, y)
 }
 
 #[cfg(test)]
