@@ -185,6 +185,7 @@ pub fn learner(cfg: &WheelConfig, epochs: usize) -> LearnerBench {
     let layout = ExpertLayout::wheeled(
         HeightScan::new(&cfg.sensors.height_scan).len(),
         cfg.sensors.route_hint,
+        cfg.sensors.body_limits,
     );
     let dev = train_device();
     dev.seed(0);

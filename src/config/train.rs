@@ -60,6 +60,10 @@ pub struct PpoConfig {
     pub clip: f32,
     pub value_coef: f32,
     pub entropy_coef: f32,
+    /// Weight of the bounds loss on the mean action (`rl::ppo::bounds_loss`). Defaults to 0
+    /// only so that checkpoints made before the key existed load.
+    #[serde(default)]
+    pub bounds_coef: f32,
     pub learning_rate: f64,
     pub desired_kl: f64,
     pub lr_bounds: [f64; 2],
@@ -137,6 +141,7 @@ impl PpoConfig {
         c.within("ppo.clip", self.clip, 0.01, 1.0);
         c.within("ppo.value_coef", self.value_coef, 0.0, 100.0);
         c.within("ppo.entropy_coef", self.entropy_coef, 0.0, 1.0);
+        c.within("ppo.bounds_coef", self.bounds_coef, 0.0, 100.0);
         c.within("ppo.desired_kl", self.desired_kl, 0.0, 1.0);
         c.range("ppo.lr_bounds", self.lr_bounds, 1e-8, 1.0);
         c.within(

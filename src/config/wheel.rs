@@ -95,6 +95,11 @@ pub struct SensorConfig {
     /// Defaults to off only so that checkpoints made before the key existed still load.
     #[serde(default)]
     pub route_hint: bool,
+    /// The expert observes its body's limits (top speed and yaw rate, the rated
+    /// accelerations). Defaults to off only so that checkpoints made before the key existed
+    /// still load.
+    #[serde(default)]
+    pub body_limits: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -227,9 +227,9 @@ impl Dagger {
 
         let env = &self.env;
         let last = &self.last_share;
-        let shares = self.expert.shares(&layout, env.obs(), &all, |i| {
-            (last[i], env.body(i).features())
-        });
+        let shares = self
+            .expert
+            .shares(&layout, env.obs(), &all, |i| (last[i], env.body(i)));
         let chunks = match self.mode {
             Mode::Dagger => self.student.predict(&all),
             Mode::OfflineBc => Vec::new(),

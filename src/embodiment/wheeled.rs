@@ -110,6 +110,17 @@ impl WheeledBody {
         [self.mass, self.length, self.width, self.height]
     }
 
+    /// The privileged limits the expert may observe (`sensors.body_limits`): top speed (m/s),
+    /// top yaw rate (rad/s) and the two rated accelerations (m/s², rad/s²).
+    pub fn limits(&self) -> [f32; 4] {
+        [
+            self.max_lin_vel,
+            self.max_ang_vel,
+            self.max_lin_acc,
+            self.max_ang_acc,
+        ]
+    }
+
     /// Radius of the smallest vertical cylinder around the base, m.
     pub fn radius(&self) -> f32 {
         match self.shape {

@@ -190,8 +190,9 @@ impl Slot {
         self.commands = [(0.0, 0.0); MAX_DELAY + 1];
         self.sim.place(episode.start.0, episode.start.1, yaw);
         let raster = &ctx.terrain.subfields[self.subfield].raster;
+        let body = self.sim.body();
         self.route
-            .build(raster, self.sim.body().radius(), episode.goal);
+            .build(raster, body.inscribed_radius(), body.radius(), episode.goal);
         self.episode = episode;
         self.finished = false;
         self.goal_share = 0.0;
@@ -199,9 +200,10 @@ impl Slot {
     }
 
     /// The route hint at the base's position.
-    fn hint(&self) -> RouteHint {
+    fn hint(&self, ctx: &Context) -> RouteHint {
         let (x, y, _) = self.sim.pose();
-        self.route.hint((x, y))
+        self.route
+            .hint(&ctx.terrain.subfields[self.subfield].raster, (x, y))
     }
 
     /// One control step; when the episode ends, starts the next or finishes the trial.
@@ -252,7 +254,7 @@ impl Slot {
             let distance = self.episode.distance_to_goal((x, y));
             let (gx, gy) = (self.episode.goal.0 - x, self.episode.goal.1 - y);
             let (to_goal, route_distance) = if ctx.cfg.sensors.route_hint {
-                let h = self.hint();
+                let h = self.hint(ctx);
                 (h.direction, h.remaining)
             } else if distance > 1e-6 {
                 ((gx / distance, gy / distance), distance)
@@ -355,7 +357,7 @@ impl Slot {
                 cam.unify.convert(&cam.depth, &mut row[l.rays.clone()]);
             }
         }
-        let hint = self.route.hint((pose.0, pose.1));
+        let hint = self.route.hint(raster, (pose.0, pose.1));
         let (sy, cy) = pose.2.sin_cos();
         let (dx, dy) = hint.direction;
         row[l.route.clone()].copy_from_slice(&[

@@ -9,6 +9,7 @@ mod unified;
 
 pub use unified::{UnifiedLayout, UNIFIED_ACTION, UNIFIED_PROPRIO};
 
+use crate::embodiment::WheeledBody;
 use std::f32::consts::FRAC_PI_2;
 use std::ops::Range;
 
@@ -92,11 +93,14 @@ impl SensorLayout {
 pub const WHEELED_ACTION: usize = 2;
 /// Embodiment features: mass and the 3-D size of the base.
 pub const EMBODIMENT: usize = 4;
+/// The body's limits: top speed, top yaw rate and the two accelerations.
+pub const LIMITS: usize = 4;
 
 /// The expert's observation (paper §IV-A1):
 /// o_t = [a_{t−1}, o_prio, v_ref, l_g (base frame), λ_t, o_embod (mass, length, width, height),
-/// o_scan (height scan)], and where the configuration asks for it the privileged route hint
-/// (not in the paper; absent from checkpoints made before it existed).
+/// o_scan (height scan)], and where the configuration asks for them the privileged route hint
+/// and the body's limits (neither in the paper; absent from checkpoints made before they
+/// existed).
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ExpertLayout {
     pub last_action: Range<usize>,
@@ -108,13 +112,15 @@ pub struct ExpertLayout {
     pub height_scan: Range<usize>,
     #[serde(default)]
     pub route: Option<Range<usize>>,
+    #[serde(default)]
+    pub limits: Option<Range<usize>>,
     pub len: usize,
 }
 
 impl ExpertLayout {
-    /// The wheeled expert's layout with a height scan of `scan_points` points, and the route
-    /// hint after it if `route`.
-    pub fn wheeled(scan_points: usize, route: bool) -> Self {
+    /// The wheeled expert's layout with a height scan of `scan_points` points, the route hint
+    /// after it if `route`, and the body's limits after that if `limits`.
+    pub fn wheeled(scan_points: usize, route: bool, limits: bool) -> Self {
         let last_action = 0..WHEELED_ACTION;
         let proprio = last_action.end..last_action.end + WHEELED_PROPRIO;
         let v_ref = proprio.end;
@@ -123,7 +129,9 @@ impl ExpertLayout {
         let embodiment = time_left + 1..time_left + 1 + EMBODIMENT;
         let height_scan = embodiment.end..embodiment.end + scan_points;
         let route = route.then(|| height_scan.end..height_scan.end + ROUTE_HINT);
-        let len = route.as_ref().map_or(height_scan.end, |r| r.end);
+        let end = route.as_ref().map_or(height_scan.end, |r| r.end);
+        let limits = limits.then(|| end..end + LIMITS);
+        let len = limits.as_ref().map_or(end, |r| r.end);
         ExpertLayout {
             last_action,
             proprio,
@@ -133,18 +141,18 @@ impl ExpertLayout {
             embodiment,
             height_scan,
             route,
+            limits,
             len,
         }
     }
 
-    /// Writes one expert row from a sensor row, the policy's last action and the body's
-    /// `[mass, length, width, height]`.
+    /// Writes one expert row from a sensor row, the policy's last action and the body.
     pub fn fill(
         &self,
         sensors: &SensorLayout,
         row: &[f32],
         last_action: [f32; 2],
-        body: [f32; EMBODIMENT],
+        body: &WheeledBody,
         out: &mut [f32],
     ) {
         out[self.last_action.clone()].copy_from_slice(&last_action);
@@ -152,10 +160,13 @@ impl ExpertLayout {
         out[self.v_ref] = row[sensors.v_ref];
         out[self.goal.clone()].copy_from_slice(&row[sensors.goal.clone()]);
         out[self.time_left] = row[sensors.time_left];
-        out[self.embodiment.clone()].copy_from_slice(&body);
+        out[self.embodiment.clone()].copy_from_slice(&body.features());
         out[self.height_scan.clone()].copy_from_slice(&row[sensors.height_scan.clone()]);
         if let Some(route) = &self.route {
             out[route.clone()].copy_from_slice(&row[sensors.route.clone()]);
+        }
+        if let Some(limits) = &self.limits {
+            out[limits.clone()].copy_from_slice(&body.limits());
         }
     }
 }
@@ -178,12 +189,23 @@ mod tests {
 
     #[test]
     fn expert_layout_takes_each_field_from_its_place() {
-        let l = ExpertLayout::wheeled(3, true);
-        assert_eq!(l.len, 2 + 2 + 1 + 2 + 1 + 4 + 3 + 3);
+        let l = ExpertLayout::wheeled(3, true, true);
+        assert_eq!(l.len, 2 + 2 + 1 + 2 + 1 + 4 + 3 + 3 + 4);
         let s = SensorLayout::wheeled(3);
         let row: Vec<f32> = (0..s.len).map(|i| i as f32).collect();
+        let body = WheeledBody::new(
+            crate::embodiment::WheeledShape::Box,
+            10.0,
+            0.4,
+            0.3,
+            0.2,
+            1.5,
+            3.0,
+            2.0,
+            6.0,
+        );
         let mut out = vec![0.0; l.len];
-        l.fill(&s, &row, [0.5, -0.5], [10.0, 0.4, 0.3, 0.2], &mut out);
+        l.fill(&s, &row, [0.5, -0.5], &body, &mut out);
         assert_eq!(&out[l.last_action.clone()], &[0.5, -0.5]);
         assert_eq!(&out[l.proprio.clone()], &[0.0, 1.0]);
         assert_eq!(out[l.v_ref], 4.0);
@@ -192,7 +214,9 @@ mod tests {
         assert_eq!(&out[l.embodiment.clone()], &[10.0, 0.4, 0.3, 0.2]);
         assert_eq!(&out[l.height_scan.clone()], &[134.0, 135.0, 136.0]);
         assert_eq!(&out[l.route.clone().unwrap()], &[137.0, 138.0, 139.0]);
-        assert_eq!(ExpertLayout::wheeled(3, false).len, l.len - 3);
+        assert_eq!(&out[l.limits.clone().unwrap()], &[1.5, 3.0, 2.0, 6.0]);
+        assert_eq!(ExpertLayout::wheeled(3, false, true).len, l.len - 3);
+        assert_eq!(ExpertLayout::wheeled(3, true, false).len, l.len - 4);
     }
 
     #[test]

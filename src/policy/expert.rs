@@ -3,6 +3,7 @@
 
 use super::{Embodiment, Policy};
 use crate::config::WheelConfig;
+use crate::embodiment::WheeledBody;
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
@@ -53,7 +54,7 @@ pub struct Expert {
     model: ActorCritic,
     pub meta: ExpertMeta,
     name: String,
-    robots: Vec<([f32; 4], (f32, f32))>,
+    robots: Vec<WheeledBody>,
     last: Vec<[f32; 2]>,
     rows: Vec<f32>,
 }
@@ -120,13 +121,13 @@ impl Expert {
 
     /// The expert's actions, as shares of the limits clipped to [−1, 1], for the envs `envs`
     /// of the sensor rows `obs`; `inputs(i)` gives env `i`'s last action (as shares) and its
-    /// body's `[mass, length, width, height]`.
-    pub fn shares(
+    /// body.
+    pub fn shares<'b>(
         &mut self,
         layout: &SensorLayout,
         obs: &[f32],
         envs: &[usize],
-        inputs: impl Fn(usize) -> ([f32; 2], [f32; 4]),
+        inputs: impl Fn(usize) -> ([f32; 2], &'b WheeledBody),
     ) -> Vec<[f32; 2]> {
         if envs.is_empty() {
             return Vec::new();
@@ -161,10 +162,7 @@ impl Policy for Expert {
     }
 
     fn reset(&mut self, robots: &[Embodiment], _control_dt: f32) {
-        self.robots = robots
-            .iter()
-            .map(|r| (r.body.features(), (r.body.max_lin_vel, r.body.max_ang_vel)))
-            .collect();
+        self.robots = robots.iter().map(|r| r.body.clone()).collect();
         self.last = vec![[0.0; 2]; robots.len()];
     }
 
@@ -174,10 +172,11 @@ impl Policy for Expert {
             std::mem::take(&mut self.robots),
             std::mem::take(&mut self.last),
         );
-        let shares = self.shares(layout, obs, &live_rows, |i| (last[i], robots[i].0));
+        let shares = self.shares(layout, obs, &live_rows, |i| (last[i], &robots[i]));
         for (a, &i) in shares.iter().zip(&live_rows) {
             last[i] = *a;
-            let (v, w) = command(*a, robots[i].1, self.meta.config.policy.action_deadband);
+            let limits = (robots[i].max_lin_vel, robots[i].max_ang_vel);
+            let (v, w) = command(*a, limits, self.meta.config.policy.action_deadband);
             actions[2 * i] = v;
             actions[2 * i + 1] = w;
         }

@@ -1,5 +1,6 @@
 //! The PPO update (Schulman et al. 2017, as in rsl_rl's `ppo.py`): clipped surrogate, clipped
-//! value loss, entropy bonus, global gradient-norm clipping and the adaptive KL learning rate.
+//! value loss, entropy bonus, global gradient-norm clipping and the adaptive KL learning rate;
+//! and rl_games' bounds loss on the Gaussian's mean (`bounds_loss`).
 
 use super::storage::Rollout;
 use crate::config::PpoConfig;
@@ -16,6 +17,7 @@ pub struct UpdateStats {
     pub surrogate_loss: f32,
     pub value_loss: f32,
     pub entropy: f32,
+    pub bounds_loss: f32,
     pub kl: f32,
     pub learning_rate: f64,
 }
@@ -61,6 +63,19 @@ pub fn surrogate_loss(
     let plain = -(advantages.clone() * ratio.clone());
     let clipped = -(advantages * ratio.clamp(1.0 - clip, 1.0 + clip));
     plain.max_pair(clipped).mean()
+}
+
+/// Where the bounds loss starts, in shares of the limits: rl_games' soft bound.
+pub const SOFT_BOUND: f32 = 1.1;
+
+/// The bounds loss of rl_games (`a2c_continuous.py`, used by IsaacGymEnvs' PPO): the mean over
+/// rows of Σ_k max(μ_k − b, 0)² + min(μ_k + b, 0)², b = `SOFT_BOUND`. The env clips actions to
+/// ±1, so where |μ| is well beyond 1 every sampled action commands the same limit and the
+/// surrogate's gradient no longer reaches μ; this term pulls it back.
+pub fn bounds_loss(means: Tensor<2>) -> Tensor<1> {
+    let high = (means.clone() - SOFT_BOUND).clamp_min(0.0).powi_scalar(2);
+    let low = (means + SOFT_BOUND).clamp_max(0.0).powi_scalar(2);
+    (high + low).sum_dim(1).mean()
 }
 
 /// The clipped value loss (rsl_rl): mean of max((V − R)², (V_old + clip(V − V_old, ±ε) − R)²).
@@ -139,11 +154,13 @@ impl Ppo {
                     self.cfg.lr_bounds,
                 );
 
+                let bounds = bounds_loss(pi.mean.clone());
                 let surrogate = surrogate_loss(pi.log_prob(actions), old_lp, adv, self.cfg.clip);
                 let v = value_loss(self.model.value(obs), old_v, ret, self.cfg.clip);
                 let entropy = pi.entropy().mean();
                 let loss = surrogate.clone() + v.clone() * self.cfg.value_coef
-                    - entropy.clone() * self.cfg.entropy_coef;
+                    - entropy.clone() * self.cfg.entropy_coef
+                    + bounds.clone() * self.cfg.bounds_coef;
 
                 let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
                 clip_global_norm(&self.model, &mut grads, self.cfg.max_grad_norm);
@@ -154,6 +171,7 @@ impl Ppo {
                 stats.surrogate_loss += surrogate.into_scalar::<f32>();
                 stats.value_loss += v.into_scalar::<f32>();
                 stats.entropy += entropy.into_scalar::<f32>();
+                stats.bounds_loss += bounds.into_scalar::<f32>();
                 stats.kl += kl as f32;
                 count += 1;
             }
@@ -162,6 +180,7 @@ impl Ppo {
         stats.surrogate_loss /= c;
         stats.value_loss /= c;
         stats.entropy /= c;
+        stats.bounds_loss /= c;
         stats.kl /= c;
         stats.learning_rate = self.learning_rate;
         stats
@@ -202,6 +221,16 @@ mod tests {
         // Row 0: (2−1)² = 1 against (1.2−1)² = 0.04; row 1: (0−1)² both.
         let loss = value_loss(v, v_old, ret, 0.2).into_scalar::<f32>();
         assert!((loss - 1.0).abs() < 1e-6, "{loss}");
+    }
+
+    #[test]
+    fn bounds_loss_is_zero_within_the_soft_bound_and_quadratic_beyond_it() {
+        let dev = crate::nn::device();
+        // Row 0 inside (0.9, −1.05); row 1: 3.1 is 2 past the bound, −1.6 is 0.5 past it.
+        let means = matrix(vec![0.9, -1.05, 3.1, -1.6], 2, 2, &dev);
+        let loss = bounds_loss(means).into_scalar::<f32>();
+        let expected = 0.5 * (2.0f32.powi(2) + 0.5f32.powi(2));
+        assert!((loss - expected).abs() < 1e-5, "{loss} vs {expected}");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_
 use crate::run::{resumable, run_job, Job, JobEnd, JobSpec};
 use std::path::{Path, PathBuf};
 
-const COLUMNS: [&str; 18] = [
+const COLUMNS: [&str; 19] = [
     "iteration",
     "mean_return",
     "success",
@@ -22,6 +22,7 @@ const COLUMNS: [&str; 18] = [
     "surrogate_loss",
     "value_loss",
     "entropy",
+    "bounds_loss",
     "kl",
     "learning_rate",
     "std_v",
@@ -94,6 +95,7 @@ impl Job for Trainer {
             format!("{:.5}", u.surrogate_loss),
             format!("{:.5}", u.value_loss),
             format!("{:.4}", u.entropy),
+            format!("{:.5}", u.bounds_loss),
             format!("{:.5}", u.kl),
             format!("{:.3e}", u.learning_rate),
             format!("{:.4}", s.std_v),

@@ -74,7 +74,11 @@ impl Trainer {
     /// A fresh run: envs, a randomly initialised actor-critic (seeded by `train.seed`).
     pub fn new(cfg: &WheelConfig) -> Self {
         let env = VecEnv::training(cfg, RaySource::Off);
-        let layout = ExpertLayout::wheeled(env.height_scan().len(), cfg.sensors.route_hint);
+        let layout = ExpertLayout::wheeled(
+            env.height_scan().len(),
+            cfg.sensors.route_hint,
+            cfg.sensors.body_limits,
+        );
         let dev = train_device();
         dev.seed(cfg.train.seed);
         let model = ActorCritic::new(layout.len, WHEELED_ACTION, &cfg.policy, &dev);
@@ -109,13 +113,7 @@ impl Trainer {
         let l = &self.layout;
         out.par_chunks_mut(l.len).enumerate().for_each(|(i, row)| {
             let src = &obs[i * sensors.len..(i + 1) * sensors.len];
-            l.fill(
-                sensors,
-                src,
-                self.last_actions[i],
-                env.body(i).features(),
-                row,
-            );
+            l.fill(sensors, src, self.last_actions[i], env.body(i), row);
         });
     }
 
