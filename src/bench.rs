@@ -77,11 +77,7 @@ pub fn sim(cfg: &WheelConfig, steps: usize, rays: RaySource) -> SimBench {
         envs: n,
         steps,
         threads: rayon::current_num_threads(),
-        rays: match rays {
-            RaySource::Fast => "fast",
-            RaySource::Camera => "camera",
-            RaySource::Off => "off",
-        },
+        rays: rays.name(),
         control_dt: cfg.env.control_dt,
         physics_substeps: cfg.env.physics_substeps,
         substep_mode: cfg.env.substep_mode,

@@ -147,3 +147,72 @@ fn the_height_scan_sees_an_obstacle() {
     scan.measure(&raster, (5.0, 5.0, std::f32::consts::PI), &mut heights);
     assert!(heights.contains(&0.4));
 }
+
+/// The camera computed on the raster (`RasterCamera`) against the camera rendered in rapier and
+/// converted by §IV-B1, on held-out layouts of every level, with random fields of view,
+/// resolutions, mounts, pitches and ranges: at least 99 % of the unified rays agree within two
+/// raster cells.
+#[test]
+fn the_raster_camera_agrees_with_the_rendered_one_on_random_scenes_and_cameras() {
+    use rand::{Rng, SeedableRng};
+    use xnav::sensors::RasterCamera;
+    use xnav::terrain::TerrainGrid;
+    let cfg = WheelConfig::shipped();
+    let grid = TerrainGrid::held_out(&cfg.terrain, 12, 7, 0.05);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let body = WheeledBody::new(WheeledShape::Box, 5.0, 0.3, 0.3, 0.2, 1.0, 2.0, 1.0, 2.0);
+    let mut sim = WheeledSim::new(&body, SubstepMode::Solver, 0.02, 4);
+    let (mut agree, mut total) = (0usize, 0usize);
+    for field in &grid.subfields {
+        sim.set_obstacles(&field.obstacles);
+        for _ in 0..12 {
+            let width = rng.random_range(48..=160);
+            let spec = CameraSpec {
+                width,
+                height: width * rng.random_range(5..=9) / 16,
+                hfov: rng.random_range(55.0f32..=90.0).to_radians(),
+                range: [
+                    if rng.random_bool(0.5) {
+                        0.0
+                    } else {
+                        rng.random_range(0.1..0.6)
+                    },
+                    rng.random_range(4.0..=10.0),
+                ],
+                mount: CameraMount {
+                    x: rng.random_range(0.05..0.3),
+                    y: 0.0,
+                    z: rng.random_range(0.1..0.6),
+                    pitch: rng.random_range(-5.0f32..25.0).to_radians(),
+                },
+            };
+            let camera = DepthCamera::new(spec);
+            let (x, y) = field.sample_start(0.2, &mut rng);
+            let yaw = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
+            sim.place(x, y, yaw);
+            let mut depth = vec![0.0; spec.width * spec.height];
+            camera.render(sim.world(), sim.base_handle(), sim.pose(), &mut depth);
+            let (mut rendered, mut computed) = ([0.0; RAYS], [0.0; RAYS]);
+            DepthToRays::new(&camera, 0.05).convert(&depth, &mut rendered);
+            RasterCamera::new(&camera, 0.05).rays(
+                &field.raster,
+                &field.obstacles,
+                sim.pose(),
+                &mut computed,
+            );
+            if std::env::var("DEBUG_RAYS").is_ok() {
+                for i in 0..RAYS {
+                    if (rendered[i] - computed[i]).abs() > 2.0 * CELL {
+                        eprintln!("MISS ray {i:3} rendered {:.3} computed {:.3} | w {} h {} hfov {:.0} range {:?} z {:.2} pitch {:.1}", rendered[i], computed[i], spec.width, spec.height, spec.hfov.to_degrees(), spec.range, spec.mount.z, spec.mount.pitch.to_degrees());
+                    }
+                }
+            }
+            agree += (0..RAYS)
+                .filter(|&i| (rendered[i] - computed[i]).abs() <= 2.0 * CELL)
+                .count();
+            total += RAYS;
+        }
+    }
+    let share = agree as f64 / total as f64;
+    assert!(share >= 0.99, "{agree} of {total} rays agree ({share:.4})");
+}

@@ -71,9 +71,13 @@ pub struct SimArgs {
     /// Control steps to time.
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..))]
     steps: u32,
-    /// Take the rays from the depth camera (raycast in rapier) instead of the fast raster rays.
+    /// Take the rays from the depth camera (computed on the rasters as §IV-B1 converts its
+    /// image) instead of the fast raster rays.
     #[arg(long)]
     camera: bool,
+    /// With --camera: render the camera in rapier (the reference) instead.
+    #[arg(long, requires = "camera")]
+    rendered: bool,
     /// Print one JSON object instead of a sentence.
     #[arg(long)]
     json: bool,
@@ -122,10 +126,10 @@ fn sim(args: SimArgs) -> anyhow::Result<()> {
             }
             let mut cfg = config_or(args.config.as_deref(), WheelConfig::shipped)?;
             cfg.env.num_envs = args.envs as usize;
-            let rays = if args.camera {
-                RaySource::Camera
-            } else {
-                RaySource::Fast
+            let rays = match (args.camera, args.rendered) {
+                (true, true) => RaySource::RenderedCamera,
+                (true, false) => RaySource::Camera,
+                _ => RaySource::Fast,
             };
             xnav::bench::sim(&cfg, args.steps as usize, rays)
         }

@@ -63,7 +63,12 @@ pub struct Args {
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum Rays {
+    /// The robot's depth camera, its rays computed on the true map's raster as §IV-B1 would
+    /// convert its image
     Camera,
+    /// The same camera rendered in rapier and converted by §IV-B1 (the reference; slower)
+    RenderedCamera,
+    /// Rays traced on the raster from the camera's position over the full 90° (training's)
     Fast,
 }
 
@@ -108,13 +113,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let rays = match args.rays {
             _ if !policy.reads_rays() => RaySource::Off,
             Rays::Camera => RaySource::Camera,
+            Rays::RenderedCamera => RaySource::RenderedCamera,
             Rays::Fast => RaySource::Fast,
         };
-        rays_used.push(match rays {
-            RaySource::Camera => "camera",
-            RaySource::Fast => "fast",
-            RaySource::Off => "none",
-        });
+        rays_used.push(rays.name());
         let plot = if k == 0 { args.plot.as_deref() } else { None };
         summaries.extend(evaluate(
             &cfg,

@@ -22,10 +22,26 @@ use std::sync::Arc;
 pub enum RaySource {
     /// Sphere tracing on the rasters (training).
     Fast,
-    /// The depth camera, raycast in rapier and converted by §IV-B1 (evaluation).
+    /// The depth camera's rays computed on the rasters (`sensors::RasterCamera`): what §IV-B1
+    /// makes of its image, without rendering it (evaluation, distillation).
     Camera,
+    /// The depth camera rendered in rapier and converted by §IV-B1: the reference that the
+    /// raster camera is checked against.
+    RenderedCamera,
     /// None: the rows' ray fields stay zero (for the privileged expert, which does not read them).
     Off,
+}
+
+impl RaySource {
+    /// Its name in reports and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            RaySource::Fast => "fast",
+            RaySource::Camera => "camera",
+            RaySource::RenderedCamera => "rendered-camera",
+            RaySource::Off => "none",
+        }
+    }
 }
 
 /// What one env's last control step did.

@@ -7,6 +7,7 @@ use crate::obs::SensorLayout;
 use crate::physics::WheeledSim;
 use crate::sensors::{
     fast_rays, wheeled_proprio, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan,
+    RasterCamera,
 };
 use crate::task::curriculum::next_level;
 use crate::task::reward::{rest_of_goal, StepState, Terms};
@@ -35,11 +36,14 @@ pub struct Context {
     pub explore: bool,
 }
 
-/// The depth camera with its projection and its image buffer.
-struct Camera {
-    camera: DepthCamera,
-    unify: DepthToRays,
-    depth: Vec<f32>,
+/// The depth camera: its tables for the rasters, or for rendering it with its image buffer.
+enum Camera {
+    Raster(RasterCamera),
+    Rendered {
+        camera: DepthCamera,
+        unify: DepthToRays,
+        depth: Vec<f32>,
+    },
 }
 
 pub struct Slot {
@@ -95,14 +99,22 @@ impl Slot {
     ) -> Self {
         let mut sim = WheeledSim::configured(body, &ctx.cfg.env);
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
-        let camera_state = (ctx.rays == RaySource::Camera).then(|| {
-            let camera = DepthCamera::new(*camera);
-            Camera {
-                unify: DepthToRays::new(&camera, ctx.cfg.sensors.ground_threshold),
-                depth: vec![0.0; camera.spec.width * camera.spec.height],
-                camera,
+        let threshold = ctx.cfg.sensors.ground_threshold;
+        let camera_state = match ctx.rays {
+            RaySource::Camera => Some(Camera::Raster(RasterCamera::new(
+                &DepthCamera::new(*camera),
+                threshold,
+            ))),
+            RaySource::RenderedCamera => {
+                let camera = DepthCamera::new(*camera);
+                Some(Camera::Rendered {
+                    unify: DepthToRays::new(&camera, threshold),
+                    depth: vec![0.0; camera.spec.width * camera.spec.height],
+                    camera,
+                })
             }
-        });
+            RaySource::Fast | RaySource::Off => None,
+        };
         Slot {
             rng,
             sim,
@@ -343,18 +355,20 @@ impl Slot {
         row[l.goal.start + 1] = g.1;
         row[l.v_ref] = self.episode.v_ref;
         row[l.time_left] = self.episode.time_left(ctx.max_steps);
-        let raster = &ctx.terrain.subfields[self.subfield].raster;
+        let field = &ctx.terrain.subfields[self.subfield];
+        let raster = &field.raster;
+        let rays = &mut row[l.rays.clone()];
         match &mut self.camera {
             None if ctx.rays == RaySource::Off => {}
-            None => fast_rays(raster, self.ray_pose(pose), &mut row[l.rays.clone()]),
-            Some(cam) => {
-                cam.camera.render(
-                    self.sim.world(),
-                    self.sim.base_handle(),
-                    pose,
-                    &mut cam.depth,
-                );
-                cam.unify.convert(&cam.depth, &mut row[l.rays.clone()]);
+            None => fast_rays(raster, self.ray_pose(pose), rays),
+            Some(Camera::Raster(cam)) => cam.rays(raster, &field.obstacles, pose, rays),
+            Some(Camera::Rendered {
+                camera,
+                unify,
+                depth,
+            }) => {
+                camera.render(self.sim.world(), self.sim.base_handle(), pose, depth);
+                unify.convert(depth, rays);
             }
         }
         let hint = self.route.hint(raster, (pose.0, pose.1));

@@ -32,15 +32,7 @@ pub fn fast_rays(raster: &Raster, (x, y, yaw): (f32, f32, f32), out: &mut [f32])
     {
         let mut rays = [Ray::default(); LANES];
         for (r, &(cb, sb)) in rays.iter_mut().zip(dirs) {
-            let (dx, dy) = (c * cb - s * sb, s * cb + c * sb);
-            *r = Ray {
-                dx,
-                dy,
-                inv_dx: 1.0 / dx,
-                inv_dy: 1.0 / dy,
-                t: first,
-                live: true,
-            };
+            *r = Ray::new((c * cb - s * sb, s * cb + c * sb), first);
         }
         let mut live = LANES;
         while live > 0 {
@@ -59,7 +51,7 @@ pub fn fast_rays(raster: &Raster, (x, y, yaw): (f32, f32, f32), out: &mut [f32])
 
 /// One ray in flight: unit direction, its reciprocals, and the distance travelled.
 #[derive(Clone, Copy, Default)]
-struct Ray {
+pub(super) struct Ray {
     dx: f32,
     dy: f32,
     inv_dx: f32,
@@ -68,8 +60,38 @@ struct Ray {
     live: bool,
 }
 
+impl Ray {
+    /// Its unit direction.
+    pub(super) fn dir(&self) -> (f32, f32) {
+        (self.dx, self.dy)
+    }
+
+    /// A ray along the unit direction `(dx, dy)`, `t` from its origin.
+    pub(super) fn new((dx, dy): (f32, f32), t: f32) -> Self {
+        Ray {
+            dx,
+            dy,
+            inv_dx: 1.0 / dx,
+            inv_dy: 1.0 / dy,
+            t,
+            live: true,
+        }
+    }
+}
+
+/// Where a ray that may pass obstacle cells (`Tracer::cross`) is after one step.
+pub(super) enum Crossing {
+    /// Over the floor.
+    Free,
+    /// It crossed `cell`, an obstacle cell or one beside it, entering it `t_in` and leaving it
+    /// `t_out` from its origin.
+    Obstacle { cell: usize, t_in: f32, t_out: f32 },
+    /// Off the raster or past its end.
+    Done,
+}
+
 /// The raster and the rays' common origin.
-struct Tracer<'a> {
+pub(super) struct Tracer<'a> {
     raster: &'a Raster,
     ox: f32,
     oy: f32,
@@ -78,7 +100,7 @@ struct Tracer<'a> {
 }
 
 impl<'a> Tracer<'a> {
-    fn new(raster: &'a Raster, ox: f32, oy: f32) -> Self {
+    pub(super) fn new(raster: &'a Raster, ox: f32, oy: f32) -> Self {
         Tracer {
             raster,
             ox,
@@ -104,7 +126,7 @@ impl<'a> Tracer<'a> {
     /// How far any ray from `(px, py)` may go without reaching an obstacle cell; `None` inside
     /// one. Off the raster there are no obstacles.
     #[inline(always)]
-    fn safe_jump(&self, px: f32, py: f32) -> Option<f32> {
+    pub(super) fn safe_jump(&self, px: f32, py: f32) -> Option<f32> {
         match self.cell(px, py) {
             None => Some(RAY_MAX),
             Some((i, j)) => match self.raster.dist[j * self.raster.n + i] {
@@ -130,10 +152,45 @@ impl<'a> Tracer<'a> {
             return false;
         }
         let safe = (d as f32 - SQRT_2) * h;
-        if safe > h {
-            r.t += safe;
-            return true;
+        r.t += if safe > h {
+            safe
+        } else {
+            self.to_boundary(r, (px, py), (i, j))
+        };
+        true
+    }
+
+    /// One step of a ray that passes obstacle cells instead of stopping in them (the camera on
+    /// the raster, `raster_camera`), up to `end`: a sphere-tracing jump or a walk to the next
+    /// cell boundary over the floor, the whole cell in an obstacle cell or one beside it.
+    #[inline(always)]
+    pub(super) fn cross(&self, r: &mut Ray, end: f32) -> Crossing {
+        let (px, py) = (self.ox + r.t * r.dx, self.oy + r.t * r.dy);
+        let Some((i, j)) = self.cell(px, py).filter(|_| r.t < end) else {
+            return Crossing::Done;
+        };
+        let cell = j * self.raster.n + i;
+        let d = self.raster.dist[cell];
+        let step = self.to_boundary(r, (px, py), (i, j));
+        if d <= 1 {
+            let t_in = r.t;
+            r.t += step;
+            return Crossing::Obstacle {
+                cell,
+                t_in,
+                t_out: r.t,
+            };
         }
+        let safe = (d as f32 - SQRT_2) * self.raster.cell;
+        r.t += if safe > self.raster.cell { safe } else { step };
+        Crossing::Free
+    }
+
+    /// The distance from `p`, in cell `(i, j)`, along `r` to the next cell boundary, and a
+    /// little past it.
+    #[inline(always)]
+    fn to_boundary(&self, r: &Ray, (px, py): (f32, f32), (i, j): (usize, usize)) -> f32 {
+        let h = self.raster.cell;
         let exit = |p: f32, inv: f32, k: usize| {
             if inv > 0.0 {
                 ((k + 1) as f32 * h - p) * inv
@@ -141,8 +198,7 @@ impl<'a> Tracer<'a> {
                 (k as f32 * h - p) * inv
             }
         };
-        r.t += exit(px, r.inv_dx, i).min(exit(py, r.inv_dy, j)).max(0.0) + 1e-4;
-        true
+        exit(px, r.inv_dx, i).min(exit(py, r.inv_dy, j)).max(0.0) + 1e-4
     }
 }
 

@@ -87,25 +87,37 @@ impl DepthToRays {
         }
         let seen: [bool; RAYS] =
             std::array::from_fn(|b| nearest[b] < RAY_MAX || free_to[b] >= RAY_MAX);
-        let (lo, hi) = self.covered;
-        for i in 0..RAYS {
-            out[i] = if seen[i] {
-                nearest[i]
-            } else if i < lo || i > hi {
-                RAY_MAX
-            } else {
-                let left = (lo..i).rev().find(|&j| seen[j]);
-                let right = (i + 1..=hi).find(|&j| seen[j]);
-                match (left, right) {
-                    (Some(l), Some(r)) => {
-                        let t = (i - l) as f32 / (r - l) as f32;
-                        nearest[l] + t * (nearest[r] - nearest[l])
-                    }
-                    (Some(j), None) | (None, Some(j)) => nearest[j],
-                    (None, None) => RAY_MAX,
+        fill_rays(&nearest, &seen, self.covered, out);
+    }
+}
+
+/// The unified rays from each bin's nearest obstacle and whether the bin was observed: an
+/// unobserved bin between the `covered` bins `(lo, hi)` is interpolated linearly between the
+/// nearest observed bins (or takes the one observed bin on its side), a bin outside them
+/// reads the far clamp; all are clamped to 0.2–8 m.
+pub(super) fn fill_rays(
+    nearest: &[f32; RAYS],
+    seen: &[bool; RAYS],
+    (lo, hi): (usize, usize),
+    out: &mut [f32],
+) {
+    for i in 0..RAYS {
+        out[i] = if seen[i] {
+            nearest[i]
+        } else if i < lo || i > hi {
+            RAY_MAX
+        } else {
+            let left = (lo..i).rev().find(|&j| seen[j]);
+            let right = (i + 1..=hi).find(|&j| seen[j]);
+            match (left, right) {
+                (Some(l), Some(r)) => {
+                    let t = (i - l) as f32 / (r - l) as f32;
+                    nearest[l] + t * (nearest[r] - nearest[l])
                 }
+                (Some(j), None) | (None, Some(j)) => nearest[j],
+                (None, None) => RAY_MAX,
             }
-            .clamp(RAY_MIN, RAY_MAX);
         }
+        .clamp(RAY_MIN, RAY_MAX);
     }
 }

@@ -66,16 +66,18 @@ impl HardField {
             .zip(&on_obstacles.height)
             .map(|(g, o)| g + o)
             .collect();
+        let level_ground = is_level(kind);
         HardField {
             kind,
             level,
-            obstacles: if is_level(kind) {
-                obstacles
-            } else {
-                Vec::new()
-            },
+            obstacles: if level_ground { obstacles } else { Vec::new() },
             raster: Raster {
                 height,
+                owner: if level_ground {
+                    on_obstacles.owner
+                } else {
+                    Vec::new()
+                },
                 ..on_obstacles
             },
         }

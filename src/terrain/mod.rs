@@ -17,7 +17,7 @@ pub use generate::difficulty;
 pub use grid_path::{grid_astar, grid_cell, MOVES};
 pub use hard::{HardField, HardGrid};
 pub use obstacle::{Obstacle, ObstacleShape};
-pub use raster::{square_cell, Raster};
+pub use raster::{square_cell, Raster, NO_OWNER};
 pub use route::{RouteField, RouteHint};
 
 use crate::config::TerrainConfig;

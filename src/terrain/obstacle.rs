@@ -35,6 +35,43 @@ impl Obstacle {
         }
     }
 
+    /// Where the horizontal line from `o` along the unit direction `dir` enters and leaves the
+    /// obstacle's footprint, as distances from `o` (the entry clamped at 0), if it meets it:
+    /// the slab test in the obstacle's frame for boxes and pyramids, the circle for cylinders.
+    pub fn chord(&self, o: (f32, f32), dir: (f32, f32)) -> Option<(f32, f32)> {
+        let (dx, dy) = (o.0 - self.x, o.1 - self.y);
+        let (s, c) = self.yaw.sin_cos();
+        let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
+        let (du, dv) = (c * dir.0 + s * dir.1, -s * dir.0 + c * dir.1);
+        let (enter, leave) = match self.shape {
+            ObstacleShape::Box { hx, hy } | ObstacleShape::Pyramid { hx, hy } => {
+                let slab = |p: f32, d: f32, half: f32| {
+                    if d.abs() < 1e-9 {
+                        if p.abs() <= half {
+                            (f32::NEG_INFINITY, f32::INFINITY)
+                        } else {
+                            (f32::INFINITY, f32::NEG_INFINITY)
+                        }
+                    } else {
+                        let (a, b) = ((-half - p) / d, (half - p) / d);
+                        (a.min(b), a.max(b))
+                    }
+                };
+                let (a, b) = (slab(u, du, hx), slab(v, dv, hy));
+                (a.0.max(b.0), a.1.min(b.1))
+            }
+            ObstacleShape::Cylinder { radius } => {
+                let along = -(u * du + v * dv);
+                let half2 = radius * radius - (u * u + v * v - along * along);
+                if half2 < 0.0 {
+                    return None;
+                }
+                (along - half2.sqrt(), along + half2.sqrt())
+            }
+        };
+        (enter <= leave && leave >= 0.0).then_some((enter.max(0.0), leave))
+    }
+
     /// Height of the obstacle's top surface over the floor point `(px, py)`, or 0 off it.
     pub fn height_at(&self, px: f32, py: f32) -> f32 {
         let (dx, dy) = (px - self.x, py - self.y);

@@ -17,7 +17,14 @@ pub struct Raster {
     /// rounded down and capped at 255 (0 inside an obstacle): one byte a cell keeps the
     /// rasters of many subfields in cache for the ray tracer.
     pub dist: Vec<u8>,
+    /// The index, among the obstacles it was built from, of the tallest obstacle over each
+    /// cell, and for a cell beside an obstacle cell that of an obstacle beside it (whose true
+    /// edge may reach into it); `NO_OWNER` elsewhere. For the raster camera's exact edges.
+    pub owner: Vec<u16>,
 }
+
+/// `Raster::owner` of a cell no obstacle covers.
+pub const NO_OWNER: u16 = u16::MAX;
 
 impl Raster {
     /// Rasterises `obstacles` on a square of edge `size`; cells higher than `threshold` are
@@ -25,15 +32,39 @@ impl Raster {
     pub fn build(obstacles: &[Obstacle], size: f32, cell: f32, threshold: f32) -> Self {
         let n = (size / cell).round() as usize;
         let mut height = vec![0.0f32; n * n];
-        for o in obstacles {
+        let mut owner = vec![NO_OWNER; n * n];
+        for (k, o) in obstacles.iter().enumerate() {
             let r = o.bounding_radius();
             let lo = |c: f32| (((c - r) / cell).floor().max(0.0)) as usize;
             let hi = |c: f32| (((c + r) / cell).ceil().max(0.0) as usize).min(n);
             for j in lo(o.y)..hi(o.y) {
                 for i in lo(o.x)..hi(o.x) {
                     let h = o.height_at((i as f32 + 0.5) * cell, (j as f32 + 0.5) * cell);
-                    let slot = &mut height[j * n + i];
-                    *slot = slot.max(h);
+                    let c = j * n + i;
+                    if h > height[c] {
+                        height[c] = h;
+                        owner[c] = u16::try_from(k).unwrap_or(NO_OWNER);
+                    }
+                }
+            }
+        }
+        let core = owner.clone();
+        for j in 0..n {
+            for i in 0..n {
+                if core[j * n + i] != NO_OWNER {
+                    continue;
+                }
+                let beside = [(1, 0), (-1, 0), (0, 1), (0, -1)]
+                    .iter()
+                    .find_map(|&(di, dj)| {
+                        let (a, b) = (i as isize + di, j as isize + dj);
+                        let inside = a >= 0 && b >= 0 && (a as usize) < n && (b as usize) < n;
+                        inside
+                            .then(|| core[b as usize * n + a as usize])
+                            .filter(|&k| k != NO_OWNER)
+                    });
+                if let Some(k) = beside {
+                    owner[j * n + i] = k;
                 }
             }
         }
@@ -47,6 +78,7 @@ impl Raster {
             cell,
             height,
             dist,
+            owner,
         }
     }
 
