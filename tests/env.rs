@@ -174,3 +174,45 @@ fn envs_share_a_terrain_and_spread_over_its_levels() {
         "{per_level:?}"
     );
 }
+
+/// Distillation's camera diversity: each training episode sees through a camera drawn from the
+/// ranges, so a 40° camera leaves every bearing beyond its view at the far clamp, through the
+/// episodes that follow, while a 90° one sees obstacles at the edges of the unified view.
+#[test]
+fn training_envs_see_each_episode_through_the_camera_they_drew() {
+    use xnav::env::CameraDraw;
+    use xnav::obs::{ray_bearing, RAYS, RAY_MAX};
+    let mut cfg = config(32);
+    cfg.env.episode_s = 0.5;
+    let outer = |env: &VecEnv| {
+        let l = env.layout();
+        let mut seen = 0;
+        for row in env.obs().chunks_exact(l.len) {
+            let rays = &row[l.rays.clone()];
+            seen += (0..RAYS)
+                .filter(|&i| ray_bearing(i).abs() > 25f32.to_radians() && rays[i] < RAY_MAX)
+                .count();
+        }
+        seen
+    };
+    for (hfov, narrow) in [(40f32, true), (90f32, false)] {
+        let draw = CameraDraw {
+            hfov: [hfov.to_radians(); 2],
+            height: Some([0.1, 0.3]),
+            pitch: Some([0.0, 0.3]),
+        };
+        let mut env = VecEnv::training_with_cameras(&cfg, draw);
+        let mut actions = vec![0.0; 2 * env.num_envs()];
+        let mut seen = outer(&env);
+        for _ in 0..60 {
+            goal_seeking_actions(env.layout(), env.obs(), &mut actions);
+            env.step(&actions);
+            seen += outer(&env);
+        }
+        assert_eq!(
+            seen == 0,
+            narrow,
+            "{hfov}°: {seen} outer rays saw an obstacle"
+        );
+    }
+}

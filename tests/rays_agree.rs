@@ -31,7 +31,7 @@ fn fast_rays_match_camera_rays_over_random_scenes() {
         cfg.sensors.ground_threshold,
     ));
     let mut fast = VecEnv::with_terrain(&cfg, terrain.clone(), RaySource::Fast);
-    let mut camera = VecEnv::with_terrain(&cfg, terrain, RaySource::Camera);
+    let mut camera = VecEnv::with_terrain(&cfg, terrain, RaySource::RenderedCamera);
     let layout = fast.layout().clone();
     let (mut all, mut surface) = (Vec::new(), Vec::new());
     let mut actions = vec![0.0f32; 2 * cfg.env.num_envs];

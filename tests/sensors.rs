@@ -200,13 +200,6 @@ fn the_raster_camera_agrees_with_the_rendered_one_on_random_scenes_and_cameras()
                 sim.pose(),
                 &mut computed,
             );
-            if std::env::var("DEBUG_RAYS").is_ok() {
-                for i in 0..RAYS {
-                    if (rendered[i] - computed[i]).abs() > 2.0 * CELL {
-                        eprintln!("MISS ray {i:3} rendered {:.3} computed {:.3} | w {} h {} hfov {:.0} range {:?} z {:.2} pitch {:.1}", rendered[i], computed[i], spec.width, spec.height, spec.hfov.to_degrees(), spec.range, spec.mount.z, spec.mount.pitch.to_degrees());
-                    }
-                }
-            }
             agree += (0..RAYS)
                 .filter(|&i| (rendered[i] - computed[i]).abs() <= 2.0 * CELL)
                 .count();

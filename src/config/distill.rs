@@ -87,12 +87,29 @@ pub struct DaggerConfig {
     pub beta_iterations: usize,
 }
 
-/// The simulated camera's horizontal field of view, drawn per episode; bearings it cannot see
-/// read the far clamp, as the depth-to-ray conversion writes them.
+/// The camera each episode draws (`env::CameraDraw`): its horizontal field of view, mount
+/// height and pitch, each uniform in its range. The height and pitch may be absent only in
+/// checkpoints made before they existed (the configured camera's then).
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraDiversity {
     pub hfov_deg: [f32; 2],
+    #[serde(default)]
+    pub mount_height: Option<[f32; 2]>,
+    #[serde(default)]
+    pub pitch_deg: Option<[f32; 2]>,
+}
+
+impl CameraDiversity {
+    /// The envs' per-episode draw, angles in radians.
+    pub fn draw(&self) -> crate::env::CameraDraw {
+        let rad = |[a, b]: [f32; 2]| [a.to_radians(), b.to_radians()];
+        crate::env::CameraDraw {
+            hfov: rad(self.hfov_deg),
+            height: self.mount_height,
+            pitch: self.pitch_deg.map(rad),
+        }
+    }
 }
 
 impl DistillConfig {
@@ -171,6 +188,12 @@ impl Validate for DistillConfig {
         c.within("dagger.beta_start", d.beta_start, 0.0, 1.0);
         c.within("dagger.beta_iterations", d.beta_iterations, 0, 1_000_000);
         c.range("camera.hfov_deg", self.camera.hfov_deg, 10.0, 90.0);
+        if let Some(h) = self.camera.mount_height {
+            c.range("camera.mount_height", h, 0.02, 2.0);
+        }
+        if let Some(p) = self.camera.pitch_deg {
+            c.range("camera.pitch_deg", p, -45.0, 60.0);
+        }
         self.train.check(c);
     }
 }

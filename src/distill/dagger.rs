@@ -4,12 +4,11 @@
 //! the labelled chunks join the aggregated dataset, and Nav-ACT takes gradient steps on it.
 
 use super::buffer::Aggregate;
-use super::camera::limit_fov;
 use super::chunks::{ChunkLabels, Sample};
 use super::learner::Learner;
 use crate::config::{DistillConfig, InferenceMode, WheelConfig};
 use crate::embodiment::WheeledBody;
-use crate::env::{RaySource, VecEnv};
+use crate::env::VecEnv;
 use crate::nn::{train_device, NavAct, Normalizer};
 use crate::obs::{UnifiedLayout, UNIFIED_ACTION};
 use crate::policy::expert::command;
@@ -78,10 +77,8 @@ pub struct Dagger {
     pub learner: Learner,
     pub data: Aggregate,
     labels: ChunkLabels,
-    hfov: Vec<f32>,
     /// Each env's last executed command as shares of its limits (the expert's a_{t−1}).
     last_share: Vec<[f32; 2]>,
-    view: Vec<f32>,
     rng: ChaCha8Rng,
     pub iteration: usize,
     pub env_steps: u64,
@@ -99,7 +96,7 @@ impl Dagger {
     /// distillation's env count), a randomly initialised Nav-ACT seeded by `train.seed`.
     pub fn new(cfg: &DistillConfig, mut sim: WheelConfig, expert: Expert, mode: Mode) -> Self {
         sim.env.num_envs = cfg.dagger.num_envs;
-        let env = VecEnv::training(&sim, RaySource::Fast);
+        let env = VecEnv::training_with_cameras(&sim, cfg.camera.draw());
         let n = env.num_envs();
         let layout = UnifiedLayout::new(cfg.nav_act.history);
         let dev = train_device();
@@ -120,8 +117,7 @@ impl Dagger {
         let robots: Vec<Embodiment> = (0..n).map(|i| embodiment(env.body(i))).collect();
         student.reset(&robots, sim.env.control_dt);
         let window = cfg.nav_act.obs_frames * layout.len;
-        let mut rng = ChaCha8Rng::seed_from_u64(cfg.train.seed);
-        let hfov = (0..n).map(|_| Self::draw_hfov(cfg, &mut rng)).collect();
+        let rng = ChaCha8Rng::seed_from_u64(cfg.train.seed);
         Dagger {
             data: Aggregate::new(
                 cfg.dagger.buffer,
@@ -129,9 +125,7 @@ impl Dagger {
                 cfg.nav_act.chunk * UNIFIED_ACTION,
             ),
             labels: ChunkLabels::new(n, cfg.nav_act.chunk),
-            hfov,
             last_share: vec![[0.0; 2]; n],
-            view: Vec::new(),
             rng,
             cfg: cfg.clone(),
             mode,
@@ -142,11 +136,6 @@ impl Dagger {
             iteration: 0,
             env_steps: 0,
         }
-    }
-
-    fn draw_hfov(cfg: &DistillConfig, rng: &mut impl Rng) -> f32 {
-        let [lo, hi] = cfg.camera.hfov_deg;
-        rng.random_range(lo..=hi).to_radians()
     }
 
     /// Collects `dagger.steps_per_iteration` steps of every env, then takes the gradient steps.
@@ -209,12 +198,7 @@ impl Dagger {
         let n = self.env.num_envs();
         let layout = self.env.layout().clone();
         let all: Vec<usize> = (0..n).collect();
-        self.view.clear();
-        self.view.extend_from_slice(self.env.obs());
-        for (i, row) in self.view.chunks_exact_mut(layout.len).enumerate() {
-            limit_fov(&mut row[layout.rays.clone()], self.hfov[i]);
-        }
-        self.student.observe(&layout, &self.view, &all);
+        self.student.observe(&layout, self.env.obs(), &all);
         let d = self.student.meta.layout.len;
         let newest: Vec<f32> = all
             .iter()
@@ -274,7 +258,6 @@ impl Dagger {
                 self.store(&done);
                 let robot = embodiment(self.env.body(i));
                 self.student.restart(i, &robot);
-                self.hfov[i] = Self::draw_hfov(&self.cfg, &mut self.rng);
                 self.last_share[i] = [0.0; 2];
             }
         }

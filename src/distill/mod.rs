@@ -2,14 +2,12 @@
 //! for the ablation.
 
 mod buffer;
-mod camera;
 pub mod chunks;
 mod dagger;
 mod learner;
 mod runner;
 
 pub use buffer::{Aggregate, Batch};
-pub use camera::limit_fov;
 pub use dagger::{Dagger, DistillState, DistillStats, Mode};
 pub use learner::{chunk_loss, Learner};
 pub use runner::{distill, DistillOptions, DistillSummary};

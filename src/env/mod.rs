@@ -44,6 +44,17 @@ impl RaySource {
     }
 }
 
+/// The camera a training env draws for each episode (distillation's camera diversity, §IV-B1):
+/// the configured camera on the episode's body, with its horizontal field of view, and where
+/// given its mount height above the floor and its downward pitch, drawn uniformly from these
+/// ranges (m; rad).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraDraw {
+    pub hfov: [f32; 2],
+    pub height: Option<[f32; 2]>,
+    pub pitch: Option<[f32; 2]>,
+}
+
 /// What one env's last control step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepInfo {
@@ -95,6 +106,7 @@ impl Context {
             auto_reset,
             training,
             explore: true,
+            cameras: None,
         }
     }
 }
@@ -132,11 +144,23 @@ impl VecEnv {
     /// through their time (as legged_gym randomises `episode_length_buf`), so that the envs'
     /// episodes do not all end in the same iteration.
     pub fn training(cfg: &WheelConfig, rays: RaySource) -> Self {
+        Self::training_with(cfg, rays, None)
+    }
+
+    /// Training envs (as `training`) that see through the depth camera (`RaySource::Camera`),
+    /// each episode through one drawn by `cameras`.
+    pub fn training_with_cameras(cfg: &WheelConfig, cameras: CameraDraw) -> Self {
+        Self::training_with(cfg, RaySource::Camera, Some(cameras))
+    }
+
+    fn training_with(cfg: &WheelConfig, rays: RaySource, cameras: Option<CameraDraw>) -> Self {
         let terrain = Arc::new(TerrainGrid::generate(
             &cfg.terrain,
             cfg.sensors.ground_threshold,
         ));
-        let mut env = Self::spread(Context::new(cfg, terrain, rays, true, true));
+        let mut ctx = Context::new(cfg, terrain, rays, true, true);
+        ctx.cameras = cameras;
+        let mut env = Self::spread(ctx);
         env.observe_each(|slot, ctx| slot.start_part_way(ctx));
         env
     }

@@ -1,6 +1,6 @@
 //! One environment of a `VecEnv`: its body's world, random stream, episode and sensors.
 
-use super::{RaySource, StepInfo};
+use super::{CameraDraw, RaySource, StepInfo};
 use crate::config::WheelConfig;
 use crate::embodiment::{uniform, WheeledBody};
 use crate::obs::SensorLayout;
@@ -34,6 +34,8 @@ pub struct Context {
     pub training: bool,
     /// The exploration bias is still part of the reward.
     pub explore: bool,
+    /// Training: the camera each episode draws (else the configured one).
+    pub cameras: Option<CameraDraw>,
 }
 
 /// The depth camera: its tables for the rasters, or for rendering it with its image buffer.
@@ -44,6 +46,44 @@ enum Camera {
         unify: DepthToRays,
         depth: Vec<f32>,
     },
+}
+
+impl Camera {
+    /// The camera `spec` as `ctx.rays` reads it (none for the fast rays or none at all).
+    fn of(ctx: &Context, spec: &CameraSpec) -> Option<Camera> {
+        let threshold = ctx.cfg.sensors.ground_threshold;
+        match ctx.rays {
+            RaySource::Camera => Some(Camera::Raster(RasterCamera::new(
+                &DepthCamera::new(*spec),
+                threshold,
+            ))),
+            RaySource::RenderedCamera => {
+                let camera = DepthCamera::new(*spec);
+                Some(Camera::Rendered {
+                    unify: DepthToRays::new(&camera, threshold),
+                    depth: vec![0.0; spec.width * spec.height],
+                    camera,
+                })
+            }
+            RaySource::Fast | RaySource::Off => None,
+        }
+    }
+}
+
+/// The configured camera on `body`, with the field of view, mount height and pitch that
+/// `ctx.cameras` draws where it is set.
+fn draw_camera(ctx: &Context, body: &WheeledBody, rng: &mut impl Rng) -> CameraSpec {
+    let mut spec = CameraSpec::from_config(&ctx.cfg.sensors.camera, body.length, body.height);
+    if let Some(d) = ctx.cameras {
+        spec.hfov = uniform(rng, d.hfov);
+        if let Some(h) = d.height {
+            spec.mount.z = uniform(rng, h);
+        }
+        if let Some(p) = d.pitch {
+            spec.mount.pitch = uniform(rng, p);
+        }
+    }
+    spec
 }
 
 pub struct Slot {
@@ -86,7 +126,7 @@ impl Slot {
         let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
         rng.set_stream(stream);
         let body = WheeledBody::sample(&cfg.embodiment, &mut rng);
-        let camera = CameraSpec::from_config(&cfg.sensors.camera, body.length, body.height);
+        let camera = draw_camera(ctx, &body, &mut rng);
         Self::with_rng(ctx, rng, subfield, &body, &camera)
     }
 
@@ -99,22 +139,7 @@ impl Slot {
     ) -> Self {
         let mut sim = WheeledSim::configured(body, &ctx.cfg.env);
         sim.set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
-        let threshold = ctx.cfg.sensors.ground_threshold;
-        let camera_state = match ctx.rays {
-            RaySource::Camera => Some(Camera::Raster(RasterCamera::new(
-                &DepthCamera::new(*camera),
-                threshold,
-            ))),
-            RaySource::RenderedCamera => {
-                let camera = DepthCamera::new(*camera);
-                Some(Camera::Rendered {
-                    unify: DepthToRays::new(&camera, threshold),
-                    depth: vec![0.0; camera.spec.width * camera.spec.height],
-                    camera,
-                })
-            }
-            RaySource::Fast | RaySource::Off => None,
-        };
+        let camera_state = Camera::of(ctx, camera);
         Slot {
             rng,
             sim,
@@ -140,7 +165,9 @@ impl Slot {
     fn respawn(&mut self, ctx: &Context, subfield: usize) {
         let cfg = &ctx.cfg;
         let body = WheeledBody::sample(&cfg.embodiment, &mut self.rng);
-        self.mount = CameraSpec::from_config(&cfg.sensors.camera, body.length, body.height).mount;
+        let camera = draw_camera(ctx, &body, &mut self.rng);
+        self.mount = camera.mount;
+        self.camera = Camera::of(ctx, &camera);
         self.sim = WheeledSim::configured(&body, &cfg.env);
         self.sim
             .set_obstacles(&ctx.terrain.subfields[subfield].obstacles);
