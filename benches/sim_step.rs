@@ -99,7 +99,13 @@ fn quadruped_physics_step(c: &mut Criterion) {
 fn sim_step(c: &mut Criterion) {
     physics_step(c);
     step(c, "sim_step_fast_rays", RaySource::Fast, &[1, 64, 1024]);
-    step(c, "sim_step_camera_rays", RaySource::Camera, &[1, 64]);
+    step(c, "sim_step_camera_rays", RaySource::Camera, &[1, 64, 1024]);
+    step(
+        c,
+        "sim_step_rendered_camera_rays",
+        RaySource::RenderedCamera,
+        &[1, 64],
+    );
     quadruped_physics_step(c);
     quadruped_step(c, "quadruped_step_flat", TerrainKind::Flat, &[1, 64, 1024]);
     quadruped_step(

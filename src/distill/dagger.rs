@@ -2,6 +2,11 @@
 //! with Nav-ACT, executing the first action of each chunk (or, with probability β, their
 //! expert's action); every body's own expert, fed the privileged observation, labels each step;
 //! the labelled chunks join the aggregated dataset, and Nav-ACT takes gradient steps on it.
+//!
+//! The gradient steps run on their own thread while the envs collect, so that neither waits
+//! for the other: an iteration's steps train on minibatches drawn from the data aggregated up
+//! to the iteration before, and its envs drive the student those steps produced in the
+//! iteration before (one iteration later than a strictly alternating schedule would).
 
 use super::buffer::Aggregate;
 use super::chunks::{ChunkLabels, Sample};
@@ -149,52 +154,125 @@ impl Dagger {
             beta,
             ..DistillStats::default()
         };
-        let t0 = Instant::now();
-        let (mut error, mut compared, mut successes, mut level) = (0.0, 0usize, 0usize, 0.0);
-        for _ in 0..self.cfg.dagger.steps_per_iteration {
-            let (e, c) = self.collect_step(beta);
-            error += e;
-            compared += c;
-            for info in self.env.infos() {
-                level += info.level as f32;
-                if info.outcome != Outcome::Running {
-                    stats.episodes += 1;
-                    successes += info.success as usize;
-                }
-            }
-        }
-        let steps = self.cfg.dagger.steps_per_iteration * self.env.num_envs();
-        self.env_steps += steps as u64;
-        stats.env_s = t0.elapsed().as_secs_f64();
-        stats.action_error = error / compared.max(1) as f32;
-        stats.success = successes as f32 / stats.episodes.max(1) as f32;
-        stats.level = level / steps as f32;
-
-        let t1 = Instant::now();
-        let mut loss = 0.0;
         let updates = if self.data.is_empty() {
             0
         } else {
             self.cfg.dagger.updates_per_iteration
         };
         let lr = self.cfg.learning_rate(self.iteration);
-        for _ in 0..updates {
-            let batch = self.data.sample(self.cfg.dagger.batch, &mut self.rng);
-            loss += self.learner.step(batch, &self.student.meta.normalizer, lr);
-        }
+        let batches: Vec<_> = (0..updates)
+            .map(|_| self.data.sample(self.cfg.dagger.batch, &mut self.rng))
+            .collect();
+        let normalizer = self.student.meta.normalizer.clone();
+        let learner = &mut self.learner;
+        let (mut error, mut compared, mut successes, mut level) = (0.0, 0usize, 0usize, 0.0);
+        let (loss, learner_s) = std::thread::scope(|scope| {
+            let steps = scope.spawn(move || {
+                let t = Instant::now();
+                let loss: f32 = batches
+                    .into_iter()
+                    .map(|b| learner.step(b, &normalizer, lr))
+                    .sum();
+                (loss, t.elapsed().as_secs_f64())
+            });
+            let t0 = Instant::now();
+            for _ in 0..self.cfg.dagger.steps_per_iteration {
+                let (e, c) = Collect {
+                    env: &mut self.env,
+                    expert: &mut self.expert,
+                    student: &mut self.student,
+                    labels: &mut self.labels,
+                    data: &mut self.data,
+                    last_share: &mut self.last_share,
+                    rng: &mut self.rng,
+                    cfg: &self.cfg,
+                    mode: self.mode,
+                }
+                .step(beta);
+                error += e;
+                compared += c;
+                for info in self.env.infos() {
+                    level += info.level as f32;
+                    if info.outcome != Outcome::Running {
+                        stats.episodes += 1;
+                        successes += info.success as usize;
+                    }
+                }
+            }
+            stats.env_s = t0.elapsed().as_secs_f64();
+            steps.join().expect("the learner's thread does not panic")
+        });
+        let steps = self.cfg.dagger.steps_per_iteration * self.env.num_envs();
+        self.env_steps += steps as u64;
+        stats.action_error = error / compared.max(1) as f32;
+        stats.success = successes as f32 / stats.episodes.max(1) as f32;
+        stats.level = level / steps as f32;
         self.student.model = self.learner.inference_model();
         stats.loss = loss / updates.max(1) as f32;
         stats.learning_rate = lr;
-        stats.learner_s = t1.elapsed().as_secs_f64();
+        stats.learner_s = learner_s;
         stats.samples = self.data.len();
         stats.env_steps = self.env_steps;
         self.iteration += 1;
         stats
     }
 
+    /// The metadata of the current student, trained by code at `commit`.
+    pub fn meta(&self, commit: String, metrics: serde_json::Value) -> NavActMeta {
+        NavActMeta {
+            iteration: self.iteration,
+            commit,
+            metrics,
+            config: self.cfg.clone(),
+            ..self.student.meta.clone()
+        }
+    }
+
+    pub fn state(&self, wall_s: f64) -> DistillState {
+        DistillState {
+            iteration: self.iteration,
+            env_steps: self.env_steps,
+            wall_s,
+            levels: (0..self.env.num_envs())
+                .map(|i| self.env.subfield(i).level)
+                .collect(),
+        }
+    }
+
+    /// Continues at `state`: its counters, each env on its saved level with a new body and
+    /// episode, and a fresh stream of minibatch and β draws (stream `iteration` of the seed).
+    pub fn restore(&mut self, state: &DistillState) {
+        self.iteration = state.iteration;
+        self.env_steps = state.env_steps;
+        for (i, &level) in state.levels.iter().enumerate().take(self.env.num_envs()) {
+            self.env.place_on_level(i, level);
+            let robot = embodiment(self.env.body(i));
+            self.student.restart(i, &robot);
+            self.last_share[i] = [0.0; 2];
+        }
+        self.labels = ChunkLabels::new(self.env.num_envs(), self.cfg.nav_act.chunk);
+        self.rng = ChaCha8Rng::seed_from_u64(self.cfg.train.seed);
+        self.rng.set_stream(state.iteration as u64);
+    }
+}
+
+/// What one collection step touches, borrowed from `Dagger` apart from its learner.
+struct Collect<'a> {
+    env: &'a mut VecEnv,
+    expert: &'a mut Expert,
+    student: &'a mut NavActPolicy,
+    labels: &'a mut ChunkLabels,
+    data: &'a mut Aggregate,
+    last_share: &'a mut [[f32; 2]],
+    rng: &'a mut ChaCha8Rng,
+    cfg: &'a DistillConfig,
+    mode: Mode,
+}
+
+impl Collect<'_> {
     /// One control step of every env; returns the summed student-expert command error (shares
     /// of the limits) and how many steps it covers.
-    fn collect_step(&mut self, beta: f32) -> (f32, usize) {
+    fn step(mut self, beta: f32) -> (f32, usize) {
         let n = self.env.num_envs();
         let layout = self.env.layout().clone();
         let all: Vec<usize> = (0..n).collect();
@@ -268,43 +346,5 @@ impl Dagger {
         for s in samples {
             self.data.push(s);
         }
-    }
-
-    /// The metadata of the current student, trained by code at `commit`.
-    pub fn meta(&self, commit: String, metrics: serde_json::Value) -> NavActMeta {
-        NavActMeta {
-            iteration: self.iteration,
-            commit,
-            metrics,
-            config: self.cfg.clone(),
-            ..self.student.meta.clone()
-        }
-    }
-
-    pub fn state(&self, wall_s: f64) -> DistillState {
-        DistillState {
-            iteration: self.iteration,
-            env_steps: self.env_steps,
-            wall_s,
-            levels: (0..self.env.num_envs())
-                .map(|i| self.env.subfield(i).level)
-                .collect(),
-        }
-    }
-
-    /// Continues at `state`: its counters, each env on its saved level with a new body and
-    /// episode, and a fresh stream of minibatch and β draws (stream `iteration` of the seed).
-    pub fn restore(&mut self, state: &DistillState) {
-        self.iteration = state.iteration;
-        self.env_steps = state.env_steps;
-        for (i, &level) in state.levels.iter().enumerate().take(self.env.num_envs()) {
-            self.env.place_on_level(i, level);
-            let robot = embodiment(self.env.body(i));
-            self.student.restart(i, &robot);
-            self.last_share[i] = [0.0; 2];
-        }
-        self.labels = ChunkLabels::new(self.env.num_envs(), self.cfg.nav_act.chunk);
-        self.rng = ChaCha8Rng::seed_from_u64(self.cfg.train.seed);
-        self.rng.set_stream(state.iteration as u64);
     }
 }

@@ -104,6 +104,9 @@ pub struct Slot {
     poses: [(f32, f32, f32); SETTLE_STEPS as usize],
     /// Geodesic distances to this episode's goal, for the privileged route hint.
     route: RouteField,
+    /// The last hint and where it was read (the reward and the observation of a step read it
+    /// at the same point).
+    hint: Option<((f32, f32), RouteHint)>,
 }
 
 impl Slot {
@@ -158,6 +161,7 @@ impl Slot {
             goal_share: 0.0,
             poses: [(0.0, 0.0, 0.0); SETTLE_STEPS as usize],
             route: RouteField::default(),
+            hint: None,
         }
     }
 
@@ -232,17 +236,25 @@ impl Slot {
         let body = self.sim.body();
         self.route
             .build(raster, body.inscribed_radius(), body.radius(), episode.goal);
+        self.hint = None;
         self.episode = episode;
         self.finished = false;
         self.goal_share = 0.0;
         self.poses = [(episode.start.0, episode.start.1, yaw); SETTLE_STEPS as usize];
     }
 
-    /// The route hint at the base's position.
-    fn hint(&self, ctx: &Context) -> RouteHint {
-        let (x, y, _) = self.sim.pose();
-        self.route
-            .hint(&ctx.terrain.subfields[self.subfield].raster, (x, y))
+    /// The route hint at `p`, read once per point.
+    fn hint(&mut self, ctx: &Context, p: (f32, f32)) -> RouteHint {
+        match self.hint {
+            Some((at, h)) if at == p => h,
+            _ => {
+                let h = self
+                    .route
+                    .hint(&ctx.terrain.subfields[self.subfield].raster, p);
+                self.hint = Some((p, h));
+                h
+            }
+        }
     }
 
     /// One control step; when the episode ends, starts the next or finishes the trial.
@@ -293,7 +305,7 @@ impl Slot {
             let distance = self.episode.distance_to_goal((x, y));
             let (gx, gy) = (self.episode.goal.0 - x, self.episode.goal.1 - y);
             let (to_goal, route_distance) = if ctx.cfg.sensors.route_hint {
-                let h = self.hint(ctx);
+                let h = self.hint(ctx, (x, y));
                 (h.direction, h.remaining)
             } else if distance > 1e-6 {
                 ((gx / distance, gy / distance), distance)
@@ -398,7 +410,7 @@ impl Slot {
                 unify.convert(depth, rays);
             }
         }
-        let hint = self.route.hint(raster, (pose.0, pose.1));
+        let hint = self.hint(ctx, (pose.0, pose.1));
         let (sy, cy) = pose.2.sin_cos();
         let (dx, dy) = hint.direction;
         row[l.route.clone()].copy_from_slice(&[
