@@ -71,7 +71,11 @@ pub fn rest_of_goal(s: &StepState, window_s: f32) -> f32 {
 pub fn exploration(s: &StepState) -> f32 {
     let toward = s.velocity.0 * s.to_goal.0 + s.velocity.1 * s.to_goal.1;
     let forward = s.velocity.0 * s.heading.0 + s.velocity.1 * s.heading.1;
-    let toward = if forward < 0.0 { toward.min(0.0) } else { toward };
+    let toward = if forward < 0.0 {
+        toward.min(0.0)
+    } else {
+        toward
+    };
     (toward / s.v_ref.max(1e-3)).clamp(-1.0, 1.0)
 }
 
