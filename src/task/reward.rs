@@ -63,19 +63,9 @@ pub fn rest_of_goal(s: &StepState, window_s: f32) -> f32 {
 }
 
 /// Exploration bias (Rudin et al. 2022): the velocity towards the goal as a share of the
-/// reference speed, clipped to [−1, 1]; driving backwards earns none of it (it may still cost,
-/// away from the goal). Paying for progress in reverse made the expert back toward routes
-/// behind it instead of turning, and a body too slow to stop a turn (TurtleBot 2) then swung
-/// between reversing and driving on forever: 5 % of its trials, one in five of them on the
-/// open first level. The student sees only ahead, so the expert it imitates drives forward.
+/// reference speed, clipped to [−1, 1].
 pub fn exploration(s: &StepState) -> f32 {
     let toward = s.velocity.0 * s.to_goal.0 + s.velocity.1 * s.to_goal.1;
-    let forward = s.velocity.0 * s.heading.0 + s.velocity.1 * s.heading.1;
-    let toward = if forward < 0.0 {
-        toward.min(0.0)
-    } else {
-        toward
-    };
     (toward / s.v_ref.max(1e-3)).clamp(-1.0, 1.0)
 }
 
@@ -211,10 +201,6 @@ mod tests {
         assert_eq!(exploration(&s), 1.0);
         s.velocity = (-0.3, 0.0);
         assert_eq!(exploration(&s), -0.5);
-        // Backing toward a goal behind earns nothing.
-        s.to_goal = (-1.0, 0.0);
-        assert_eq!(exploration(&s), 0.0);
-        s.to_goal = (1.0, 0.0);
         assert_eq!(stall(&s), 0.0);
         s.velocity = (0.05, 0.0);
         assert_eq!(stall(&s), 1.0);
