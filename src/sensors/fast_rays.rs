@@ -61,11 +61,6 @@ pub(super) struct Ray {
 }
 
 impl Ray {
-    /// Its unit direction.
-    pub(super) fn dir(&self) -> (f32, f32) {
-        (self.dx, self.dy)
-    }
-
     /// A ray along the unit direction `(dx, dy)`, `t` from its origin.
     pub(super) fn new((dx, dy): (f32, f32), t: f32) -> Self {
         Ray {

@@ -11,51 +11,53 @@
 //! `(g − z) / r_in ≤ s ≤ (h − z) / r_out` (for `h < z`: it may come down onto the top), or
 //! `(g − z) / r_in ≤ s ≤ (h − z) / r_in` (for `h ≥ z`: only the side faces it),
 //!
-//! and its z-depth lies in the camera's range. So each image column's pixels in one unified bin
-//! (a `Strip`, their slopes sorted) are marched together along their bearing in the ground
-//! plane (`Tracer::cross`: sphere tracing on the distance field, cell by cell near and through
-//! obstacles), and the first obstacle cell whose slope interval holds one of the strip's pixels
-//! is the strip's nearest return. A bin's nearest obstacle is the nearest over its strips, as
-//! in the conversion; whether a bin without one saw free floor to the far clamp depends only
-//! on the camera (`open`), except where an obstacle nearer than the camera's minimum range
+//! and its z-depth lies in the camera's range. So the pixels of each unified bin (a `Strip`,
+//! their slopes sorted) are marched together along the bin's bearing in the ground plane
+//! (`Tracer::cross`: sphere tracing on the distance field, cell by cell through obstacle
+//! cells and the cells beside them). At each such cell the pixels whose slopes could meet the
+//! cell's owner obstacle (`Raster::owner`) are tested along their own bearings against its
+//! true footprint (`Obstacle::chord`), so that its edges fall where the rendered camera sees
+//! them; the first pixel that returns a point of it gives the bin's nearest obstacle, as in
+//! the conversion. Whether a bin without one saw free floor to the far clamp depends only on
+//! the camera (`open`), except where an obstacle nearer than the camera's minimum range
 //! blanks a pixel (which the conversion reads as free, as it reads any pixel without a return
 //! that looks at or below the horizon). The interpolation of unobserved bins is the
-//! conversion's own (`fill_rays`).
+//! conversion's own (`fill_rays`). A raster without owners (hard terrain) falls back to the
+//! cells' own heights.
 //!
-//! It differs from the rendered rays by the rasterisation (about a cell), by taking each strip's
-//! pixels along their mean bearing, and by placing a hit at the cell's entry.
+//! It differs from the rendered rays by a cell or so where the obstacles' shapes matter and by
+//! the march's bearing at the edges of the bins (`tests/sensors.rs` holds 99 % of the rays to
+//! the rendered ones within two cells).
 
 use super::camera::DepthCamera;
 use super::fast_rays::{Crossing, Ray, Tracer};
 use super::unify::fill_rays;
 use crate::obs::{ray_bin, RAYS, RAY_MAX};
-use crate::terrain::{Obstacle, Raster, NO_OWNER};
+use crate::terrain::{Obstacle, ObstacleShape, Raster, NO_OWNER};
 
-/// Pixels of one image column in one unified bin whose bearings lie within `SPREAD` of the
-/// first's: a tilted camera's columns fan out toward the bottom of the image, so one bearing
-/// for a whole column misplaces the edges of obstacles.
-const SPREAD: f32 = 0.002;
-
-/// Pixels of one image column whose bearings fall in one unified bin, within `SPREAD`.
+/// The pixels whose bearings fall in one unified bin.
 #[derive(Clone, Debug)]
 struct Strip {
     bin: usize,
-    /// The bearing of its first pixel, rad.
-    first: f32,
     /// Unit bearing in the base frame: the mean of its pixels'.
     dir: (f32, f32),
-    /// Each pixel's slope (rise per horizontal metre), ascending, and its horizontal distance
-    /// per metre of z-depth.
+    /// Each pixel's slope (rise per horizontal metre), ascending, its horizontal distance per
+    /// metre of z-depth, and its own unit bearing in the base frame.
     slopes: Vec<f32>,
     horizontal: Vec<f32>,
+    dirs: Vec<(f32, f32)>,
 }
+
+/// How far (m) around the strip's crossing of a cell its pixels' own bearings may meet the
+/// cell's obstacle: a bin is 0.7° wide, 0.1 m at the far clamp.
+const PAD: f32 = 0.1;
 
 /// What a strip's pixels make of one obstacle cell.
 enum Return {
     /// None of them returns a point of it.
     Miss,
-    /// One returns an obstacle point.
-    Hit,
+    /// One returns an obstacle point, this far from the camera.
+    Hit(f32),
     /// Some reach it, but nearer than the camera's minimum range or beyond its maximum, so they
     /// read no return: pixels `slopes[from..to]`.
     Blank { from: usize, to: usize },
@@ -85,10 +87,10 @@ impl RasterCamera {
         let [min_range, max_range] = spec.range;
         let z = spec.mount.z;
         let mut strips: Vec<Strip> = Vec::new();
+        let mut of_bin = [usize::MAX; RAYS];
         let mut open = [false; RAYS];
         let (mut lo, mut hi) = (RAYS, 0);
         for u in 0..spec.width {
-            let first = strips.len();
             for v in 0..spec.height {
                 let d = camera.pixel_dir(v * spec.width + u);
                 let bearing = d.y.atan2(d.x);
@@ -107,24 +109,22 @@ impl RasterCamera {
                     let depth = floor / horizontal;
                     open[bin] |= floor >= RAY_MAX || depth > max_range || depth < min_range;
                 }
-                let same = |s: &Strip| s.bin == bin && (s.first - bearing).abs() <= SPREAD;
-                let k = match strips[first..].iter().position(same) {
-                    Some(k) => first + k,
-                    None => {
-                        strips.push(Strip {
-                            bin,
-                            first: bearing,
-                            dir: (0.0, 0.0),
-                            slopes: Vec::new(),
-                            horizontal: Vec::new(),
-                        });
-                        strips.len() - 1
-                    }
-                };
-                let s = &mut strips[k];
-                s.dir = (s.dir.0 + d.x / flat, s.dir.1 + d.y / flat);
+                if of_bin[bin] == usize::MAX {
+                    of_bin[bin] = strips.len();
+                    strips.push(Strip {
+                        bin,
+                        dir: (0.0, 0.0),
+                        slopes: Vec::new(),
+                        horizontal: Vec::new(),
+                        dirs: Vec::new(),
+                    });
+                }
+                let s = &mut strips[of_bin[bin]];
+                let own = (d.x / flat, d.y / flat);
+                s.dir = (s.dir.0 + own.0, s.dir.1 + own.1);
                 s.slopes.push(slope);
                 s.horizontal.push(horizontal);
+                s.dirs.push(own);
             }
         }
         for s in &mut strips {
@@ -134,6 +134,7 @@ impl RasterCamera {
             order.sort_by(|&a, &b| s.slopes[a].total_cmp(&s.slopes[b]));
             s.slopes = order.iter().map(|&k| s.slopes[k]).collect();
             s.horizontal = order.iter().map(|&k| s.horizontal[k]).collect();
+            s.dirs = order.iter().map(|&k| s.dirs[k]).collect();
         }
         RasterCamera {
             strips,
@@ -169,20 +170,41 @@ impl RasterCamera {
             // Pixels blanked by a nearer cell (the hull of their indices, end excluded) return
             // nothing beyond it.
             let mut blank: Option<(usize, usize)> = None;
+            let mut tested = None;
             loop {
                 match tracer.cross(&mut ray, RAY_MAX) {
                     Crossing::Free => {}
                     Crossing::Done => break,
                     Crossing::Obstacle { cell, t_in, t_out } => {
-                        let Some(column) =
-                            column(raster, obstacles, cell, (ox, oy), ray.dir(), (t_in, t_out))
-                        else {
-                            continue;
+                        let owner = raster.owner.get(cell).copied().filter(|&k| k != NO_OWNER);
+                        let met = match owner.and_then(|k| obstacles.get(k as usize)) {
+                            // A box or cylinder just tested along the pixels' own bearings
+                            // answers the same in its next cells.
+                            Some(o)
+                                if owner == tested
+                                    && !matches!(o.shape, ObstacleShape::Pyramid { .. }) =>
+                            {
+                                Return::Miss
+                            }
+                            Some(o) => {
+                                tested = owner;
+                                self.meets_own(strip, o, (ox, oy), (s, c), (t_in, t_out), blank)
+                            }
+                            None => {
+                                let h = raster.height[cell];
+                                let column = Column {
+                                    t_in,
+                                    t_out,
+                                    h_in: h,
+                                    h_out: h,
+                                };
+                                self.meets(strip, column, blank)
+                            }
                         };
-                        match self.meets(strip, column, blank) {
+                        match met {
                             Return::Miss => {}
-                            Return::Hit => {
-                                nearest[strip.bin] = nearest[strip.bin].min(t_in);
+                            Return::Hit(t) => {
+                                nearest[strip.bin] = nearest[strip.bin].min(t);
                                 seen[strip.bin] = true;
                                 break;
                             }
@@ -211,46 +233,81 @@ struct Column {
     h_out: f32,
 }
 
-/// What the ray from `o` along the unit `dir`, crossing obstacle cell `cell` from `t_in` to
-/// `t_out`, passes over: on the true footprint of the obstacle that owns the cell (its edges
-/// then lie where the rendered camera sees them, not on the cell's border: a cell counts as
-/// obstacle when its centre lies inside one, so cells stick out where an edge runs oblique to
-/// the grid), or the cell at its raster height for a raster without owners. `None` where the
-/// ray misses the footprint within the cell.
-fn column(
-    raster: &Raster,
-    obstacles: &[Obstacle],
-    cell: usize,
-    o: (f32, f32),
-    dir: (f32, f32),
-    (t_in, t_out): (f32, f32),
-) -> Option<Column> {
-    let owner = raster.owner.get(cell).filter(|&&k| k != NO_OWNER);
-    let Some(obstacle) = owner.and_then(|&k| obstacles.get(k as usize)) else {
-        let h = raster.height[cell];
-        return Some(Column {
-            t_in,
-            t_out,
-            h_in: h,
-            h_out: h,
-        });
-    };
-    let (a, b) = obstacle.chord(o, dir)?;
-    let (t_in, t_out) = (t_in.max(a), t_out.min(b));
-    let height = |t: f32| {
-        // Just inside the footprint, so that a box's edge reads its height.
-        let t = t.clamp(a + 1e-4, (b - 1e-4).max(a + 1e-4));
-        obstacle.height_at(o.0 + t * dir.0, o.1 + t * dir.1)
-    };
-    (t_in < t_out).then(|| Column {
-        t_in,
-        t_out,
-        h_in: height(t_in),
-        h_out: height(t_out),
-    })
-}
-
 impl RasterCamera {
+    /// What `strip`'s pixels, less those `blank`ed, make of obstacle `o`, whose cell the strip
+    /// crosses `t_in` to `t_out` from the camera at `origin` on a base whose heading has sine
+    /// and cosine `(s, c)`: the pixels whose slopes could meet it within `PAD` of that crossing
+    /// are each tested along their own bearing against its true footprint (`Obstacle::chord`),
+    /// with its height where they enter and leave it (a pyramid's face is straight between).
+    fn meets_own(
+        &self,
+        strip: &Strip,
+        o: &Obstacle,
+        origin: (f32, f32),
+        (s, c): (f32, f32),
+        (t_in, t_out): (f32, f32),
+        blank: Option<(usize, usize)>,
+    ) -> Return {
+        let (z, g) = (self.z, self.ground_threshold);
+        let (near, far) = ((t_in - PAD).max(1e-3), t_out + PAD);
+        let lo = (g - z) / near;
+        let hi = if o.height >= z {
+            (o.height - z) / near
+        } else {
+            (o.height - z) / far
+        };
+        let from = strip.slopes.partition_point(|&x| x < lo);
+        let to = strip.slopes.partition_point(|&x| x <= hi);
+        let [min_range, max_range] = self.range;
+        let mut blanked = None;
+        for k in from..to {
+            if blank.is_some_and(|(a, b)| (a..b).contains(&k)) {
+                continue;
+            }
+            let (dx, dy) = strip.dirs[k];
+            let dir = (c * dx - s * dy, s * dx + c * dy);
+            let Some((enter, leave)) = o.chord(origin, dir) else {
+                continue;
+            };
+            // A box or a cylinder from where the pixel enters it; a pyramid only near this cell,
+            // where its face is straight.
+            let (a, b) = match o.shape {
+                ObstacleShape::Pyramid { .. } => (enter.max(near), leave.min(far)),
+                _ => (enter.max(1e-3), leave),
+            };
+            if a >= b {
+                continue;
+            }
+            let height = |t: f32| {
+                let t = t.clamp(enter + 1e-4, (leave - 1e-4).max(enter + 1e-4));
+                o.height_at(origin.0 + t * dir.0, origin.1 + t * dir.1)
+            };
+            let slope = strip.slopes[k];
+            let (h_a, h_b) = (height(a), height(b));
+            if slope < (g - z) / a || slope > ((h_a - z) / a).max((h_b - z) / b) {
+                continue;
+            }
+            // Where the ray meets the face: at `a` if it is below the top there, else where it
+            // comes down onto the (straight) face between `a` and `b`.
+            let above = z + slope * a - h_a;
+            let descent = (h_b - h_a) / (b - a) - slope;
+            let t = if above <= 0.0 || descent <= 0.0 {
+                a
+            } else {
+                (a + above / descent).min(b)
+            };
+            let depth = t / strip.horizontal[k];
+            if (min_range..=max_range).contains(&depth) {
+                return Return::Hit(t);
+            }
+            blanked = Some(blanked.map_or((k, k + 1), |(f, _)| (f, k + 1)));
+        }
+        match blanked {
+            Some((from, to)) => Return::Blank { from, to },
+            None => Return::Miss,
+        }
+    }
+
     /// What `strip`'s pixels, less those `blank`ed, make of `column` (the module's
     /// inequalities, with the height read where the ray enters and leaves it: a pyramid's
     /// face is straight between them).
@@ -278,7 +335,7 @@ impl RasterCamera {
             }
             let depth = t_in / strip.horizontal[k];
             if (min_range..=max_range).contains(&depth) {
-                return Return::Hit;
+                return Return::Hit(t_in);
             }
             blanked = Some(blanked.map_or((k, k + 1), |(a, _)| (a, k + 1)));
         }
