@@ -190,16 +190,7 @@ impl RasterCamera {
                                 tested = owner;
                                 self.meets_own(strip, o, (ox, oy), (s, c), (t_in, t_out), blank)
                             }
-                            None => {
-                                let h = raster.height[cell];
-                                let column = Column {
-                                    t_in,
-                                    t_out,
-                                    h_in: h,
-                                    h_out: h,
-                                };
-                                self.meets(strip, column, blank)
-                            }
+                            None => self.meets(strip, raster.height[cell], (t_in, t_out), blank),
                         };
                         match met {
                             Return::Miss => {}
@@ -221,16 +212,6 @@ impl RasterCamera {
         }
         fill_rays(&nearest, &seen, self.covered, out);
     }
-}
-
-/// The part of an obstacle over which a ray passes within one cell: where it enters and
-/// leaves it, m from the camera, and the obstacle's height there.
-#[derive(Clone, Copy, Debug)]
-struct Column {
-    t_in: f32,
-    t_out: f32,
-    h_in: f32,
-    h_out: f32,
 }
 
 impl RasterCamera {
@@ -256,19 +237,10 @@ impl RasterCamera {
         } else {
             (o.height - z) / far
         };
-        let from = strip.slopes.partition_point(|&x| x < lo);
-        let to = strip.slopes.partition_point(|&x| x <= hi);
-        let [min_range, max_range] = self.range;
-        let mut blanked = None;
-        for k in from..to {
-            if blank.is_some_and(|(a, b)| (a..b).contains(&k)) {
-                continue;
-            }
+        self.first_return(strip, (lo, hi), blank, |k| {
             let (dx, dy) = strip.dirs[k];
             let dir = (c * dx - s * dy, s * dx + c * dy);
-            let Some((enter, leave)) = o.chord(origin, dir) else {
-                continue;
-            };
+            let (enter, leave) = o.chord(origin, dir)?;
             // A box or a cylinder from where the pixel enters it; a pyramid only near this cell,
             // where its face is straight.
             let (a, b) = match o.shape {
@@ -276,7 +248,7 @@ impl RasterCamera {
                 _ => (enter.max(1e-3), leave),
             };
             if a >= b {
-                continue;
+                return None;
             }
             let height = |t: f32| {
                 let t = t.clamp(enter + 1e-4, (leave - 1e-4).max(enter + 1e-4));
@@ -285,57 +257,63 @@ impl RasterCamera {
             let slope = strip.slopes[k];
             let (h_a, h_b) = (height(a), height(b));
             if slope < (g - z) / a || slope > ((h_a - z) / a).max((h_b - z) / b) {
-                continue;
+                return None;
             }
             // Where the ray meets the face: at `a` if it is below the top there, else where it
             // comes down onto the (straight) face between `a` and `b`.
             let above = z + slope * a - h_a;
             let descent = (h_b - h_a) / (b - a) - slope;
-            let t = if above <= 0.0 || descent <= 0.0 {
+            Some(if above <= 0.0 || descent <= 0.0 {
                 a
             } else {
                 (a + above / descent).min(b)
-            };
-            let depth = t / strip.horizontal[k];
-            if (min_range..=max_range).contains(&depth) {
-                return Return::Hit(t);
-            }
-            blanked = Some(blanked.map_or((k, k + 1), |(f, _)| (f, k + 1)));
-        }
-        match blanked {
-            Some((from, to)) => Return::Blank { from, to },
-            None => Return::Miss,
-        }
+            })
+        })
     }
 
-    /// What `strip`'s pixels, less those `blank`ed, make of `column` (the module's
-    /// inequalities, with the height read where the ray enters and leaves it: a pyramid's
-    /// face is straight between them).
-    fn meets(&self, strip: &Strip, column: Column, blank: Option<(usize, usize)>) -> Return {
+    /// What `strip`'s pixels, less those `blank`ed, make of a cell of height `h` (a raster
+    /// without owners) that they enter `t_in` and leave `t_out` from the camera: the module's
+    /// inequalities.
+    fn meets(
+        &self,
+        strip: &Strip,
+        h: f32,
+        (t_in, t_out): (f32, f32),
+        blank: Option<(usize, usize)>,
+    ) -> Return {
         let (z, g) = (self.z, self.ground_threshold);
-        let Column {
-            t_in,
-            t_out,
-            h_in,
-            h_out,
-        } = column;
-        if h_in.max(h_out) < g {
+        if h < g {
             return Return::Miss;
         }
         let t_in = t_in.max(1e-3);
         let lo = (g - z) / t_in;
-        let hi = ((h_in - z) / t_in).max((h_out - z) / t_out);
-        let from = strip.slopes.partition_point(|&s| s < lo);
-        let to = strip.slopes.partition_point(|&s| s <= hi);
+        let hi = ((h - z) / t_in).max((h - z) / t_out);
+        self.first_return(strip, (lo, hi), blank, |_| Some(t_in))
+    }
+
+    /// The first of `strip`'s pixels with slopes in `[lo, hi]`, less those `blank`ed, whose
+    /// `hit` distance (`None`: it misses) lies within the camera's range: a `Hit` there, else
+    /// the pixels that hit out of range (`Blank`), else a `Miss`.
+    fn first_return(
+        &self,
+        strip: &Strip,
+        (lo, hi): (f32, f32),
+        blank: Option<(usize, usize)>,
+        mut hit: impl FnMut(usize) -> Option<f32>,
+    ) -> Return {
+        let from = strip.slopes.partition_point(|&x| x < lo);
+        let to = strip.slopes.partition_point(|&x| x <= hi);
         let [min_range, max_range] = self.range;
         let mut blanked = None;
         for k in from..to {
             if blank.is_some_and(|(a, b)| (a..b).contains(&k)) {
                 continue;
             }
-            let depth = t_in / strip.horizontal[k];
-            if (min_range..=max_range).contains(&depth) {
-                return Return::Hit(t_in);
+            let Some(t) = hit(k) else {
+                continue;
+            };
+            if (min_range..=max_range).contains(&(t / strip.horizontal[k])) {
+                return Return::Hit(t);
             }
             blanked = Some(blanked.map_or((k, k + 1), |(a, _)| (a, k + 1)));
         }
