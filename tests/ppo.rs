@@ -18,6 +18,7 @@ fn net(hidden: Vec<usize>) -> NetConfig {
         activation: ActivationKind::Relu,
         init_std: 0.5,
         action_deadband: 0.0,
+        reverse_share: 1.0,
     }
 }
 

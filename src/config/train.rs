@@ -47,6 +47,15 @@ pub struct NetConfig {
     /// command`). Defaults to 0 only so that checkpoints made before the key existed load.
     #[serde(default)]
     pub action_deadband: f32,
+    /// The share of the top speed a backward command reaches (`policy::expert::command`).
+    /// Defaults to 1 (as fast backward as forward) only so that checkpoints made before the
+    /// key existed load.
+    #[serde(default = "full_reverse")]
+    pub reverse_share: f32,
+}
+
+fn full_reverse() -> f32 {
+    1.0
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -128,6 +137,7 @@ impl NetConfig {
             (0.0..1.0).contains(&self.action_deadband),
             "expected 0 <= value < 1",
         );
+        c.within("policy.reverse_share", self.reverse_share, 0.0, 1.0);
     }
 }
 

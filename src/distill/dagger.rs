@@ -298,12 +298,11 @@ impl Collect<'_> {
         };
         let per = self.cfg.nav_act.chunk * UNIFIED_ACTION;
         let mut commands = vec![0.0; 2 * n];
-        let deadband = self.expert.meta.config.policy.action_deadband;
         let (mut error, mut compared) = (0.0, 0);
         for i in 0..n {
             let b = self.env.body(i);
             let limits = (b.max_lin_vel, b.max_ang_vel);
-            let (ev, ew) = command(shares[i], limits, deadband);
+            let (ev, ew) = command(shares[i], limits, &self.expert.meta.config.policy);
             let label = unified_wheeled(ev, ew);
             let done = self
                 .labels

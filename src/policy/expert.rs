@@ -2,7 +2,7 @@
 //! parameters) that exist only in simulation, and drives with the mean of its Gaussian.
 
 use super::{Embodiment, Policy};
-use crate::config::WheelConfig;
+use crate::config::{NetConfig, WheelConfig};
 use crate::embodiment::WheeledBody;
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
@@ -35,18 +35,21 @@ pub struct ExpertMeta {
     pub metrics: serde_json::Value,
 }
 
-/// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`; a
-/// component within `deadband` of zero commands exactly zero, so that a policy whose mean
-/// action is near zero brings the robot to rest instead of creeping.
-pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32), deadband: f32) -> (f32, f32) {
+/// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`: a
+/// backward share scales `net.reverse_share · max_v`, so that backing up stays slow; a
+/// component within `net.action_deadband` of zero commands exactly zero, so that a policy
+/// whose mean action is near zero brings the robot to rest instead of creeping.
+pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32), net: &NetConfig) -> (f32, f32) {
     let share = |x: f32| {
-        if x.abs() < deadband {
+        if x.abs() < net.action_deadband {
             0.0
         } else {
             x.clamp(-1.0, 1.0)
         }
     };
-    (share(a[0]) * max_v, share(a[1]) * max_w)
+    let v = share(a[0]);
+    let v = if v < 0.0 { v * net.reverse_share } else { v };
+    (v * max_v, share(a[1]) * max_w)
 }
 
 /// A trained expert driving a batch of envs.
@@ -176,7 +179,7 @@ impl Policy for Expert {
         for (a, &i) in shares.iter().zip(&live_rows) {
             last[i] = *a;
             let limits = (robots[i].max_lin_vel, robots[i].max_ang_vel);
-            let (v, w) = command(*a, limits, self.meta.config.policy.action_deadband);
+            let (v, w) = command(*a, limits, &self.meta.config.policy);
             actions[2 * i] = v;
             actions[2 * i + 1] = w;
         }

@@ -154,7 +154,7 @@ impl Trainer {
                 let clipped = [act[0].clamp(-1.0, 1.0), act[1].clamp(-1.0, 1.0)];
                 let body = self.env.body(i);
                 let limits = (body.max_lin_vel, body.max_ang_vel);
-                let (v, w) = command(clipped, limits, self.cfg.policy.action_deadband);
+                let (v, w) = command(clipped, limits, &self.cfg.policy);
                 commands[2 * i] = v;
                 commands[2 * i + 1] = w;
                 self.last_actions[i] = clipped;
