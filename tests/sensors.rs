@@ -209,3 +209,49 @@ fn the_raster_camera_agrees_with_the_rendered_one_on_random_scenes_and_cameras()
     let share = agree as f64 / total as f64;
     assert!(share >= 0.99, "{agree} of {total} rays agree ({share:.4})");
 }
+
+/// Cameras with the same image and pitch share one pixel table whatever their mounts and
+/// ranges, and see through it exactly what a table of their own shows; another pitch gets
+/// its own table.
+#[test]
+fn raster_cameras_of_one_image_share_their_tables_and_see_the_same() {
+    use std::sync::Arc;
+    use xnav::sensors::{RasterCamera, StripCache};
+    use xnav::terrain::TerrainGrid;
+    let cfg = WheelConfig::shipped();
+    let grid = TerrainGrid::held_out(&cfg.terrain, 5, 11, 0.05);
+    let field = &grid.subfields[grid.subfields.len() - 1];
+    let spec = |x: f32, z: f32, pitch_deg: f32, min_range: f32| CameraSpec {
+        width: 96,
+        height: 54,
+        hfov: 80f32.to_radians(),
+        range: [min_range, 8.0],
+        mount: CameraMount {
+            x,
+            y: 0.0,
+            z,
+            pitch: pitch_deg.to_radians(),
+        },
+    };
+    let cache = StripCache::default();
+    let low = DepthCamera::new(spec(0.1, 0.15, 12.0, 0.0));
+    let high = DepthCamera::new(spec(0.25, 0.5, 12.0, 0.4));
+    let pitched = DepthCamera::new(spec(0.1, 0.15, 20.0, 0.0));
+    assert!(Arc::ptr_eq(&cache.get(&low), &cache.get(&high)));
+    assert!(!Arc::ptr_eq(&cache.get(&low), &cache.get(&pitched)));
+    let (x, y) = (0.5 * field.size(), 0.5 * field.size());
+    for camera in [&low, &high, &pitched] {
+        for k in 0..8 {
+            let pose = (x, y, k as f32 * std::f32::consts::FRAC_PI_4);
+            let (mut own, mut shared) = ([0.0; RAYS], [0.0; RAYS]);
+            RasterCamera::new(camera, 0.05).rays(&field.raster, &field.obstacles, pose, &mut own);
+            RasterCamera::with_strips(camera, cache.get(camera), 0.05).rays(
+                &field.raster,
+                &field.obstacles,
+                pose,
+                &mut shared,
+            );
+            assert_eq!(own, shared);
+        }
+    }
+}

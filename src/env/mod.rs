@@ -9,7 +9,7 @@ mod slot;
 use crate::config::WheelConfig;
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
-use crate::sensors::{CameraSpec, HeightScan};
+use crate::sensors::{CameraSpec, HeightScan, StripCache};
 use crate::task::{Episode, Outcome};
 use crate::terrain::{Subfield, TerrainGrid};
 pub use quadruped::{Bodies, QuadLayout, QuadStepInfo, QuadrupedEnv};
@@ -107,6 +107,7 @@ impl Context {
             training,
             explore: true,
             cameras: None,
+            strips: StripCache::default(),
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::obs::SensorLayout;
 use crate::physics::WheeledSim;
 use crate::sensors::{
     fast_rays, wheeled_proprio, CameraMount, CameraSpec, DepthCamera, DepthToRays, HeightScan,
-    RasterCamera,
+    RasterCamera, StripCache,
 };
 use crate::task::curriculum::next_level;
 use crate::task::reward::{rest_of_goal, StepState, Terms};
@@ -36,6 +36,8 @@ pub struct Context {
     pub explore: bool,
     /// Training: the camera each episode draws (else the configured one).
     pub cameras: Option<CameraDraw>,
+    /// The raster cameras' pixel tables, shared by the envs whose cameras have the same image.
+    pub strips: StripCache,
 }
 
 /// The depth camera: its tables for the rasters, or for rendering it with its image buffer.
@@ -53,10 +55,13 @@ impl Camera {
     fn of(ctx: &Context, spec: &CameraSpec) -> Option<Camera> {
         let threshold = ctx.cfg.sensors.ground_threshold;
         match ctx.rays {
-            RaySource::Camera => Some(Camera::Raster(RasterCamera::new(
-                &DepthCamera::new(*spec),
-                threshold,
-            ))),
+            RaySource::Camera => {
+                let camera = DepthCamera::new(*spec);
+                let strips = ctx.strips.get(&camera);
+                Some(Camera::Raster(RasterCamera::with_strips(
+                    &camera, strips, threshold,
+                )))
+            }
             RaySource::RenderedCamera => {
                 let camera = DepthCamera::new(*spec);
                 Some(Camera::Rendered {

@@ -13,5 +13,5 @@ pub use camera::{CameraMount, CameraSpec, DepthCamera};
 pub use fast_rays::fast_rays;
 pub use height_scan::HeightScan;
 pub use proprio::{jitter, quadruped_proprio, wheeled_proprio, QuadNoise};
-pub use raster_camera::RasterCamera;
+pub use raster_camera::{RasterCamera, StripCache};
 pub use unify::DepthToRays;

@@ -34,6 +34,7 @@ use super::fast_rays::{Crossing, Ray, Tracer};
 use super::unify::fill_rays;
 use crate::obs::{ray_bin, RAYS, RAY_MAX};
 use crate::terrain::{Obstacle, ObstacleShape, Raster, NO_OWNER};
+use std::sync::{Arc, Mutex};
 
 /// The pixels whose bearings fall in one unified bin.
 #[derive(Clone, Debug)]
@@ -63,52 +64,31 @@ enum Return {
     Blank { from: usize, to: usize },
 }
 
-/// A camera's per-strip tables for computing its unified rays on the raster.
+/// A camera's pixels grouped by unified bin. They depend only on its resolution, field of view
+/// and pitch, so cameras that share those share one table (`StripCache`).
 #[derive(Clone, Debug)]
-pub struct RasterCamera {
+pub struct Strips {
     strips: Vec<Strip>,
-    /// The camera's position in the base frame (horizontal, and height above the floor), m.
-    mount: (f32, f32),
-    z: f32,
-    range: [f32; 2],
-    ground_threshold: f32,
-    /// Per bin: whether one of its pixels at or below the horizon reads free floor to the far
-    /// clamp, or no return, when nothing stands in its way.
-    open: [bool; RAYS],
     /// The first and last bins the camera's pixels reach.
     covered: (usize, usize),
 }
 
-impl RasterCamera {
-    /// The tables of `camera`; points lower than `ground_threshold` count as floor.
-    pub fn new(camera: &DepthCamera, ground_threshold: f32) -> Self {
+impl Strips {
+    /// The strips of `camera`'s image.
+    pub fn new(camera: &DepthCamera) -> Self {
         let spec = camera.spec;
         let (sp, cp) = spec.mount.pitch.sin_cos();
-        let [min_range, max_range] = spec.range;
-        let z = spec.mount.z;
         let mut strips: Vec<Strip> = Vec::new();
         let mut of_bin = [usize::MAX; RAYS];
-        let mut open = [false; RAYS];
         let (mut lo, mut hi) = (RAYS, 0);
         for u in 0..spec.width {
             for v in 0..spec.height {
                 let d = camera.pixel_dir(v * spec.width + u);
-                let bearing = d.y.atan2(d.x);
-                let Some(bin) = ray_bin(bearing) else {
+                let Some(bin) = ray_bin(d.y.atan2(d.x)) else {
                     continue;
                 };
                 (lo, hi) = (lo.min(bin), hi.max(bin));
                 let flat = d.x.hypot(d.y);
-                let (slope, horizontal) = (d.z / flat, flat / (d.x * cp - d.z * sp));
-                if slope <= 0.0 {
-                    let floor = if slope < 0.0 {
-                        z / -slope
-                    } else {
-                        f32::INFINITY
-                    };
-                    let depth = floor / horizontal;
-                    open[bin] |= floor >= RAY_MAX || depth > max_range || depth < min_range;
-                }
                 if of_bin[bin] == usize::MAX {
                     of_bin[bin] = strips.len();
                     strips.push(Strip {
@@ -122,8 +102,8 @@ impl RasterCamera {
                 let s = &mut strips[of_bin[bin]];
                 let own = (d.x / flat, d.y / flat);
                 s.dir = (s.dir.0 + own.0, s.dir.1 + own.1);
-                s.slopes.push(slope);
-                s.horizontal.push(horizontal);
+                s.slopes.push(d.z / flat);
+                s.horizontal.push(flat / (d.x * cp - d.z * sp));
                 s.dirs.push(own);
             }
         }
@@ -136,6 +116,86 @@ impl RasterCamera {
             s.horizontal = order.iter().map(|&k| s.horizontal[k]).collect();
             s.dirs = order.iter().map(|&k| s.dirs[k]).collect();
         }
+        Strips {
+            strips,
+            covered: (lo, hi),
+        }
+    }
+}
+
+/// The strips of the cameras seen so far, keyed by resolution, field of view and pitch, so that
+/// envs with the same camera read one table (at 9,216 pixels it is 150 KB; one per env at
+/// N = 1024 would not stay in cache). It keeps at most `STRIP_CACHE` tables; a camera beyond
+/// them gets its own.
+#[derive(Debug, Default)]
+pub struct StripCache(Mutex<Vec<(StripKey, Arc<Strips>)>>);
+
+type StripKey = (usize, usize, u32, u32);
+
+/// The most tables a `StripCache` keeps.
+pub const STRIP_CACHE: usize = 64;
+
+impl StripCache {
+    /// The strips of `camera`, shared with the cameras of the same image and pitch.
+    pub fn get(&self, camera: &DepthCamera) -> Arc<Strips> {
+        let spec = camera.spec;
+        let key = (
+            spec.width,
+            spec.height,
+            spec.hfov.to_bits(),
+            spec.mount.pitch.to_bits(),
+        );
+        let mut cached = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, s)) = cached.iter().find(|(k, _)| *k == key) {
+            return s.clone();
+        }
+        let strips = Arc::new(Strips::new(camera));
+        if cached.len() < STRIP_CACHE {
+            cached.push((key, strips.clone()));
+        }
+        strips
+    }
+}
+
+/// A camera's tables for computing its unified rays on the raster.
+#[derive(Clone, Debug)]
+pub struct RasterCamera {
+    strips: Arc<Strips>,
+    /// The camera's position in the base frame (horizontal, and height above the floor), m.
+    mount: (f32, f32),
+    z: f32,
+    range: [f32; 2],
+    ground_threshold: f32,
+    /// Per bin: whether one of its pixels at or below the horizon reads free floor to the far
+    /// clamp, or no return, when nothing stands in its way.
+    open: [bool; RAYS],
+}
+
+impl RasterCamera {
+    /// The tables of `camera`; points lower than `ground_threshold` count as floor.
+    pub fn new(camera: &DepthCamera, ground_threshold: f32) -> Self {
+        Self::with_strips(camera, Arc::new(Strips::new(camera)), ground_threshold)
+    }
+
+    /// As `new`, on `strips` made for `camera`'s image and pitch (`StripCache::get`).
+    pub fn with_strips(camera: &DepthCamera, strips: Arc<Strips>, ground_threshold: f32) -> Self {
+        let spec = camera.spec;
+        let [min_range, max_range] = spec.range;
+        let z = spec.mount.z;
+        let mut open = [false; RAYS];
+        for s in &strips.strips {
+            let below = s.slopes.partition_point(|&x| x <= 0.0);
+            open[s.bin] = (0..below).any(|k| {
+                let slope = s.slopes[k];
+                let floor = if slope < 0.0 {
+                    z / -slope
+                } else {
+                    f32::INFINITY
+                };
+                let depth = floor / s.horizontal[k];
+                floor >= RAY_MAX || depth > max_range || depth < min_range
+            });
+        }
         RasterCamera {
             strips,
             mount: (spec.mount.x, spec.mount.y),
@@ -143,7 +203,6 @@ impl RasterCamera {
             range: spec.range,
             ground_threshold,
             open,
-            covered: (lo, hi),
         }
     }
 
@@ -164,7 +223,7 @@ impl RasterCamera {
         let tracer = Tracer::new(raster, ox, oy);
         let mut nearest = [RAY_MAX; RAYS];
         let mut seen = self.open;
-        for strip in &self.strips {
+        for strip in &self.strips.strips {
             let (dx, dy) = strip.dir;
             let mut ray = Ray::new((c * dx - s * dy, s * dx + c * dy), 0.0);
             // Pixels blanked by a nearer cell (the hull of their indices, end excluded) return
@@ -210,7 +269,7 @@ impl RasterCamera {
                 }
             }
         }
-        fill_rays(&nearest, &seen, self.covered, out);
+        fill_rays(&nearest, &seen, self.strips.covered, out);
     }
 }
 
