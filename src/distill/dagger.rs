@@ -16,7 +16,7 @@ use crate::embodiment::WheeledBody;
 use crate::env::VecEnv;
 use crate::nn::{train_device, NavAct, Normalizer};
 use crate::obs::{UnifiedLayout, UNIFIED_ACTION};
-use crate::policy::expert::command;
+use crate::policy::expert::{action_of, command};
 use crate::policy::nav_act::{unified_wheeled, NavActMeta, FORMAT};
 use crate::policy::{Embodiment, Expert, NavActPolicy, Policy};
 use crate::task::Outcome;
@@ -82,7 +82,7 @@ pub struct Dagger {
     pub learner: Learner,
     pub data: Aggregate,
     labels: ChunkLabels,
-    /// Each env's last executed command as shares of its limits (the expert's a_{t−1}).
+    /// Each env's last executed command as the expert's normalised action (its a_{t−1}).
     last_share: Vec<[f32; 2]>,
     rng: ChaCha8Rng,
     pub iteration: usize,
@@ -321,10 +321,7 @@ impl Collect<'_> {
                 }
             }
             self.student.executed(i, &unified_wheeled(exec.0, exec.1));
-            self.last_share[i] = [
-                (exec.0 / limits.0).clamp(-1.0, 1.0),
-                (exec.1 / limits.1).clamp(-1.0, 1.0),
-            ];
+            self.last_share[i] = action_of(exec, limits, &self.expert.meta.config.policy);
             commands[2 * i] = exec.0;
             commands[2 * i + 1] = exec.1;
         }

@@ -52,6 +52,18 @@ pub fn command(a: [f32; 2], (max_v, max_w): (f32, f32), net: &NetConfig) -> (f32
     (v * max_v, share(a[1]) * max_w)
 }
 
+/// The normalised action that `command` maps to `(v, ω)` (outside its deadband), each
+/// component clipped to [−1, 1]: the expert's a_{t−1} when another policy drove.
+pub fn action_of((v, w): (f32, f32), (max_v, max_w): (f32, f32), net: &NetConfig) -> [f32; 2] {
+    let v = v / max_v;
+    let v = if v < 0.0 {
+        v / net.reverse_share.max(1e-6)
+    } else {
+        v
+    };
+    [v.clamp(-1.0, 1.0), (w / max_w).clamp(-1.0, 1.0)]
+}
+
 /// A trained expert driving a batch of envs.
 pub struct Expert {
     model: ActorCritic,
@@ -184,5 +196,25 @@ impl Policy for Expert {
             actions[2 * i + 1] = w;
         }
         (self.robots, self.last) = (robots, last);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Backward commands reach `reverse_share` of the top speed, and `action_of` reads back
+    /// the action a command came from.
+    #[test]
+    fn backward_commands_are_slower_and_action_of_inverts_command() {
+        let mut net = WheelConfig::shipped().policy;
+        net.reverse_share = 0.25;
+        let limits = (2.0, 4.0);
+        assert_eq!(command([1.0, -1.0], limits, &net), (2.0, -4.0));
+        assert_eq!(command([-1.0, 0.5], limits, &net), (-0.5, 2.0));
+        for a in [[0.6, -0.3], [-0.8, 0.9], [-0.2, -1.0], [1.0, 0.15]] {
+            let back = action_of(command(a, limits, &net), limits, &net);
+            assert!((back[0] - a[0]).abs() < 1e-6 && (back[1] - a[1]).abs() < 1e-6);
+        }
     }
 }
