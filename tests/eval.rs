@@ -323,6 +323,22 @@ fn an_unknown_robot_lists_the_known_ones_and_exits_2() {
     }
 }
 
+/// The mission's own `xnav eval --robot go2` says in one line what exists instead.
+#[test]
+fn a_quadruped_robot_says_what_to_run_instead_and_exits_2() {
+    for robot in ["go2", "a1", "anymal_b"] {
+        let (code, _, err) = xnav(&["eval", "--robot", robot, "--trials", "1"]);
+        assert_eq!(code, 2, "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains("quadruped"), "{err}");
+        assert!(
+            err.contains(&format!("xnav preview --robot {robot} --side")),
+            "{err}"
+        );
+        assert!(!err.contains("unknown robot"), "{err}");
+    }
+}
+
 #[test]
 fn eval_runs_on_a_user_urdf_and_refuses_broken_ones() {
     let good = scratch("cart.urdf", TEST_URDF);

@@ -103,9 +103,18 @@ pub fn names() -> Vec<&'static str> {
 /// A named robot (not `random-wheeled`).
 pub fn named(name: &str) -> Result<NamedRobot> {
     let Some(&(name, urdf, toml)) = ROBOTS.iter().find(|r| r.0 == name) else {
+        let message = if quadruped_names().contains(&name) {
+            format!(
+                "a quadruped, and xnav has no navigation policy for quadrupeds yet; evaluate a \
+                 wheeled robot ({}), or look at {name} with `xnav preview --robot {name} --side`",
+                names().join(", ")
+            )
+        } else {
+            format!("unknown robot; known: {}", names().join(", "))
+        };
         return Err(Error::Robot {
             source_name: format!("--robot {name}"),
-            message: format!("unknown robot; known: {}", names().join(", ")),
+            message,
         });
     };
     let source = format!("assets/robots/{name}.urdf");
