@@ -180,7 +180,7 @@ fn bad_inputs_exit_2_with_one_line() {
         "/tmp/unused",
     ]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("not a resumable checkpoint"), "{err}");
+    assert!(err.contains("no such checkpoint"), "{err}");
 }
 
 #[test]

@@ -143,6 +143,7 @@ fn a_resumed_run_makes_the_same_next_update() {
     };
     let stem = scratch("resume").join("iter_2");
     let weights = save_checkpoint(&run, &stem, &stats, 2.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 2).unwrap();
     let (mut resumed, state) = resume_trainer(&cfg, &weights).unwrap();
     assert_eq!(state.iteration, 2);
     assert_eq!(resumed.iteration, run.iteration);

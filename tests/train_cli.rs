@@ -107,6 +107,102 @@ fn a_run_writes_its_folder_and_resumes_from_its_checkpoint() {
     assert!(out.contains("on jackal: 4 trials"), "{out}");
 }
 
+/// The rows of a run's `metrics.csv`, each checked whole: as many cells as the header, every
+/// cell a number.
+fn whole_rows(run: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    assert!(text.is_empty() || text.ends_with('\n'), "a torn last row");
+    let mut lines = text.lines();
+    let columns = lines.next().map_or(0, |h| h.split(',').count());
+    lines
+        .map(|l| {
+            let cells: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+            assert_eq!(cells.len(), columns, "a torn row: {l}");
+            cells
+        })
+        .collect()
+}
+
+/// `kill -9` at random moments of a real run, several times: every checkpoint a manifest seals
+/// is complete (one cut off while written is left unsealed, and `--resume latest` finds a
+/// complete one once any was written), and `metrics.csv` holds whole rows numbered 1, 2, …
+/// without gaps; each leg resumes from the newest complete checkpoint, and a last leg finishes.
+#[test]
+fn kill_9_leaves_complete_checkpoints_and_whole_rows_and_resume_latest_carries_on() {
+    use rand::{Rng, SeedableRng};
+    use std::process::{Command, Stdio};
+    use xnav::run::checkpoint::{newest_complete, verify};
+    let dir = scratch("kill");
+    let text = std::fs::read_to_string(tiny_config(&dir))
+        .unwrap()
+        .replace("checkpoint_every = 2", "checkpoint_every = 1");
+    let cfg = dir.join("kill.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let run = dir.join("run");
+    let checkpoints = run.join("checkpoints");
+    let leg = |resume: bool, iterations: &str| {
+        let mut args = vec![
+            "train-expert".to_string(),
+            "--config".into(),
+            cfg.to_string_lossy().into(),
+            "--out".into(),
+            run.to_string_lossy().into(),
+            "--iterations".into(),
+            iterations.into(),
+        ];
+        if resume {
+            args.extend(["--resume".into(), "latest".into()]);
+        }
+        Command::new(env!("CARGO_BIN_EXE_xnav"))
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    let mut kills_after_a_checkpoint = 0;
+    for _ in 0..6 {
+        let resume = newest_complete(&checkpoints).is_some();
+        let mut child = leg(resume, "100000");
+        std::thread::sleep(std::time::Duration::from_millis(
+            rng.random_range(400..2500),
+        ));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let sealed: Vec<_> = std::fs::read_dir(&checkpoints)
+            .map(|d| d.filter_map(|e| e.ok()).collect())
+            .unwrap_or_default();
+        for e in &sealed {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(stem) = name.strip_suffix(".manifest.json") {
+                verify(&checkpoints.join(stem)).unwrap();
+            }
+        }
+        let rows = whole_rows(&run);
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r[0] as usize, k + 1, "rows out of order");
+        }
+        kills_after_a_checkpoint += newest_complete(&checkpoints).is_some() as usize;
+    }
+    assert!(
+        kills_after_a_checkpoint >= 3,
+        "too few kills after a checkpoint"
+    );
+    let newest = newest_complete(&checkpoints).unwrap();
+    let done = verify(&newest.with_extension("")).unwrap();
+    let target = (done + 2).to_string();
+    let out = leg(true, &target).wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let rows = whole_rows(&run);
+    assert_eq!(
+        rows.len(),
+        done + 2,
+        "the last leg went on from iteration {done}"
+    );
+}
+
 #[test]
 fn bad_inputs_get_one_line_and_status_2() {
     let dir = scratch("bad");

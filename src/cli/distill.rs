@@ -1,5 +1,5 @@
 //! `xnav distill --config configs/distill.toml [--out runs/NAME] [--iterations N]
-//! [--num-envs N] [--seed S] [--mode dagger|offline-bc] [--resume CKPT]`
+//! [--num-envs N] [--seed S] [--mode dagger|offline-bc] [--resume CKPT|latest]`
 
 use super::config_or;
 use std::path::{Path, PathBuf};
@@ -27,8 +27,9 @@ pub struct Args {
     /// `dagger`: the student drives and the experts label; `offline-bc`: the experts drive.
     #[arg(long, value_enum, default_value = "dagger")]
     mode: Mode,
-    /// Continue from a checkpoint (`checkpoints/iter_N.safetensors` or `latest.safetensors`).
-    #[arg(long, value_name = "CKPT")]
+    /// Continue from a checkpoint (`checkpoints/iter_N.safetensors`), or with `latest` from the
+    /// newest complete checkpoint in the run folder (`--out`), passing over one that a kill tore.
+    #[arg(long, value_name = "CKPT|latest")]
     resume: Option<PathBuf>,
 }
 

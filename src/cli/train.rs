@@ -1,5 +1,5 @@
 //! `xnav train-expert --config configs/wheel.toml [--out runs/NAME] [--iterations N]
-//! [--num-envs N] [--seed S] [--resume CKPT]`
+//! [--num-envs N] [--seed S] [--resume CKPT|latest]`
 
 use super::{config_or, ConfigArg};
 use std::path::PathBuf;
@@ -22,8 +22,9 @@ pub struct Args {
     /// Seed of the envs' streams, the initialisation and the action noise (default: the config's).
     #[arg(long)]
     seed: Option<u64>,
-    /// Continue from a checkpoint (`checkpoints/iter_N.safetensors` or `latest.safetensors`).
-    #[arg(long, value_name = "CKPT")]
+    /// Continue from a checkpoint (`checkpoints/iter_N.safetensors`), or with `latest` from the
+    /// newest complete checkpoint in the run folder (`--out`), passing over one that a kill tore.
+    #[arg(long, value_name = "CKPT|latest")]
     resume: Option<PathBuf>,
 }
 

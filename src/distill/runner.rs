@@ -12,7 +12,7 @@ use crate::policy::expert::SHIPPED;
 use crate::policy::nav_act::NavActMeta;
 use crate::policy::Expert;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{resumable, run_job, Job, JobEnd, JobSpec};
+use crate::run::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
 use std::path::{Path, PathBuf};
 
 const COLUMNS: [&str; 13] = [
@@ -160,7 +160,7 @@ pub fn distill(cfg: &DistillConfig, opts: &DistillOptions) -> Result<DistillSumm
     let sim = expert.meta.config.clone();
     let mut dagger = Dagger::new(cfg, sim, expert, opts.mode);
     let resumed_wall_s = match &opts.resume {
-        Some(ckpt) => Some(resume(&mut dagger, ckpt)?.wall_s),
+        Some(ckpt) => Some(resume(&mut dagger, &resume_path(ckpt, &opts.out)?)?.wall_s),
         None => None,
     };
     let spec = JobSpec {

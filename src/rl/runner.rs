@@ -8,7 +8,7 @@ use crate::nn::{train_device, ActorCritic};
 use crate::obs::WHEELED_ACTION;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{resumable, run_job, Job, JobEnd, JobSpec};
+use crate::run::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
 use std::path::{Path, PathBuf};
 
 const COLUMNS: [&str; 19] = [
@@ -157,7 +157,7 @@ pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, Res
 pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
     let (mut trainer, resumed_wall_s) = match &opts.resume {
         Some(ckpt) => {
-            let (t, s) = resume_trainer(cfg, ckpt)?;
+            let (t, s) = resume_trainer(cfg, &resume_path(ckpt, &opts.out)?)?;
             (t, Some(s.wall_s))
         }
         None => (Trainer::new(cfg), None),

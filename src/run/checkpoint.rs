@@ -1,12 +1,14 @@
-//! Checkpoint files, each written to a temporary file and renamed, so that a kill never leaves
-//! a torn file: the weights in safetensors with PyTorch's `[out, in]` layout, metadata as JSON,
-//! and for resuming, the model with its parameter ids and the optimiser's state (burnpack).
+//! Checkpoint files, each written to a temporary file, synced and renamed, so that a kill never
+//! leaves a torn file: the weights in safetensors with PyTorch's `[out, in]` layout, metadata
+//! as JSON, and for resuming, the model with its parameter ids and the optimiser's state
+//! (burnpack). A manifest written after them (`seal`) makes the set whole: a kill between two
+//! files of one checkpoint leaves it unsealed or not matching its manifest (`verify`).
 
 use crate::error::{Error, Result};
 use burn::module::Module;
 use burn::optim::{ModuleOptimizer, OptimizerRecord};
 use burn::store::{BurnToPyTorchAdapter, ModuleSnapshot, PyTorchToBurnAdapter, SafetensorsStore};
-use serde::{de::DeserializeOwned, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 fn output(file: &Path, e: impl std::fmt::Display) -> Error {
@@ -22,14 +24,140 @@ fn temporary(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// Writes `path` through a temporary file that `write` fills, then renames it into place.
+/// Writes `path` through a temporary file that `write` fills: the file is synced, renamed into
+/// place and its folder synced, so that after a crash `path` holds the old contents or the new,
+/// never part of them.
 pub fn atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| output(dir, format!("cannot create: {e}")))?;
-    }
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| output(dir, format!("cannot create: {e}")))?;
     let tmp = temporary(path);
     write(&tmp)?;
-    std::fs::rename(&tmp, path).map_err(|e| output(path, format!("cannot rename into place: {e}")))
+    let sync = |p: &Path| std::fs::File::open(p).and_then(|f| f.sync_all());
+    sync(&tmp).map_err(|e| output(&tmp, format!("cannot sync: {e}")))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| output(path, format!("cannot rename into place: {e}")))?;
+    sync(dir).map_err(|e| output(dir, format!("cannot sync the folder: {e}")))
+}
+
+/// The files of a checkpoint `stem.*`, as every job writes them.
+const PARTS: [&str; 5] = [
+    "safetensors",
+    "state.bpk",
+    "optim.bpk",
+    "json",
+    "train.json",
+];
+
+/// `stem.manifest.json`: what a complete checkpoint holds.
+#[derive(Debug, Serialize, Deserialize)]
+struct Manifest {
+    iteration: usize,
+    files: Vec<Part>,
+}
+
+/// One file of a checkpoint: its name, length and 64-bit FNV-1a hash.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+struct Part {
+    name: String,
+    bytes: u64,
+    fnv1a: u64,
+}
+
+fn manifest_path(stem: &Path) -> PathBuf {
+    stem.with_extension("manifest.json")
+}
+
+fn part(path: &Path) -> std::io::Result<Part> {
+    let data = std::fs::read(path)?;
+    let fnv1a = data.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    Ok(Part {
+        name: path
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+        bytes: data.len() as u64,
+        fnv1a,
+    })
+}
+
+/// Removes the seal of `stem.*` before its files are written again (`latest.*`), so that a kill
+/// while they are rewritten leaves them unsealed rather than sealed by the old manifest.
+pub fn unseal(stem: &Path) -> Result<()> {
+    let path = manifest_path(stem);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(output(&path, format!("cannot remove: {e}")))
+        }
+        _ => {}
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| output(dir, format!("cannot sync the folder: {e}")))
+}
+
+/// Seals the checkpoint `stem.*` of `iteration` once all its files are written.
+pub fn seal(stem: &Path, iteration: usize) -> Result<()> {
+    let files = PARTS
+        .iter()
+        .map(|ext| {
+            let p = stem.with_extension(ext);
+            part(&p).map_err(|e| output(&p, format!("cannot read it back: {e}")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    save_json(&Manifest { iteration, files }, &manifest_path(stem))
+}
+
+/// The iteration of the complete checkpoint `stem.*`, or which of its files is missing or
+/// differs from its manifest (a run killed while writing it).
+pub fn verify(stem: &Path) -> Result<usize> {
+    let path = manifest_path(stem);
+    let weights = stem.with_extension("safetensors");
+    if !path.exists() {
+        return Err(Error::config(
+            &weights,
+            format!(
+                "not a complete checkpoint: {} is missing (the run stopped while writing it, \
+                 or it is not a training checkpoint)",
+                path.display()
+            ),
+        ));
+    }
+    let manifest: Manifest = load_json(&path)?;
+    for (ext, want) in PARTS.iter().zip(&manifest.files) {
+        let p = stem.with_extension(ext);
+        match part(&p) {
+            Ok(got) if got == *want => {}
+            Ok(_) => {
+                return Err(Error::config(
+                    &p,
+                    format!("does not match {} (a torn checkpoint)", path.display()),
+                ))
+            }
+            Err(e) => return Err(Error::config(&p, format!("cannot read it: {e}"))),
+        }
+    }
+    if manifest.files.len() != PARTS.len() {
+        return Err(Error::config(&path, "lists the wrong files"));
+    }
+    Ok(manifest.iteration)
+}
+
+/// The newest complete checkpoint in `dir` (its weights' path), if there is one.
+pub fn newest_complete(dir: &Path) -> Option<PathBuf> {
+    let entries = std::fs::read_dir(dir).ok()?;
+    entries
+        .filter_map(|e| {
+            let name = e.ok()?.file_name().to_string_lossy().into_owned();
+            let stem = dir.join(name.strip_suffix(".manifest.json")?);
+            Some((verify(&stem).ok()?, stem))
+        })
+        .max_by_key(|(iteration, _)| *iteration)
+        .map(|(_, stem)| stem.with_extension("safetensors"))
 }
 
 pub fn save_json<T: Serialize>(value: &T, path: &Path) -> Result<()> {

@@ -1,7 +1,7 @@
 //! The loop of an iterating job (PPO, DAgger) and what it shows and listens to: the progress
 //! bar, Ctrl-C, `metrics.csv`, atomic checkpoints, the learning curve and the provenance file.
 
-use super::checkpoint::save_json;
+use super::checkpoint::{newest_complete, save_json, seal, unseal, verify};
 use super::{commit, draw_curve, machine, read_columns, MetricsCsv};
 use crate::error::{Error, Result};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -80,20 +80,29 @@ pub struct JobEnd<S> {
     pub interrupted: bool,
 }
 
-/// The checkpoint `weights` and the state file beside it, if both exist.
+/// The stem and state file of the checkpoint `weights`, if it is complete (`verify`).
 pub fn resumable(weights: &Path) -> Result<(PathBuf, PathBuf)> {
     let stem = weights.with_extension("");
-    let state = stem.with_extension("train.json");
-    if !weights.exists() || !state.exists() {
-        return Err(Error::config(
-            weights,
-            format!(
-                "not a resumable checkpoint: expected it and {}",
-                state.display()
-            ),
-        ));
+    if !weights.exists() {
+        return Err(Error::config(weights, "no such checkpoint"));
     }
-    Ok((stem, state))
+    verify(&stem)?;
+    Ok((stem.clone(), stem.with_extension("train.json")))
+}
+
+/// What `--resume ARG` names: the checkpoint `ARG`, or for `latest` the newest complete one in
+/// `out/checkpoints` (one that a kill tore is passed over).
+pub fn resume_path(arg: &Path, out: &Path) -> Result<PathBuf> {
+    if arg != Path::new("latest") {
+        return Ok(arg.to_path_buf());
+    }
+    let dir = out.join("checkpoints");
+    newest_complete(&dir).ok_or_else(|| {
+        Error::config(
+            &dir,
+            "--resume latest: no complete checkpoint here to resume from",
+        )
+    })
 }
 
 /// Runs `job` to `spec.iterations` into `spec.out`: `config.json`, a `metrics.csv` row per
@@ -133,8 +142,14 @@ pub fn run_job<J: Job>(
         interrupted = stop.load(Ordering::SeqCst);
         let n = job.done();
         if n.is_multiple_of(spec.checkpoint_every) || interrupted || n == spec.iterations {
-            checkpoint = job.save(&dir.join(format!("iter_{n:06}")), &last, wall, &commit)?;
-            job.save(&dir.join("latest"), &last, wall, &commit)?;
+            for stem in [dir.join(format!("iter_{n:06}")), dir.join("latest")] {
+                unseal(&stem)?;
+                let weights = job.save(&stem, &last, wall, &commit)?;
+                seal(&stem, n)?;
+                if stem.ends_with(format!("iter_{n:06}")) {
+                    checkpoint = weights;
+                }
+            }
         }
         if interrupted {
             break;

@@ -1,6 +1,7 @@
-//! `metrics.csv`: a header, then one row per iteration, flushed as it is written so that a
-//! killed run keeps every finished iteration.
+//! `metrics.csv`: a header, then one row per iteration, each appended in one write so that a
+//! killed run keeps every finished iteration and no part of one.
 
+use super::checkpoint::atomically;
 use crate::error::{Error, Result};
 use std::io::Write;
 use std::path::Path;
@@ -30,7 +31,12 @@ impl MetricsCsv {
                 }
             }
         }
-        std::fs::write(path, text).map_err(fail)?;
+        atomically(path, |tmp| {
+            std::fs::write(tmp, &text).map_err(|e| Error::Output {
+                file: tmp.to_path_buf(),
+                message: format!("cannot write: {e}"),
+            })
+        })?;
         let file = std::fs::OpenOptions::new()
             .append(true)
             .open(path)
@@ -41,11 +47,16 @@ impl MetricsCsv {
         })
     }
 
+    /// Appends one row in a single write, so that a kill leaves it whole or absent.
     pub fn row(&mut self, values: &[String]) -> Result<()> {
-        writeln!(self.file, "{}", values.join(",")).map_err(|e| Error::Output {
-            file: self.path.clone(),
-            message: format!("cannot write: {e}"),
-        })
+        let mut line = values.join(",");
+        line.push('\n');
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(|e| Error::Output {
+                file: self.path.clone(),
+                message: format!("cannot write: {e}"),
+            })
     }
 }
 

@@ -7,7 +7,7 @@ mod job;
 mod metrics;
 
 pub use curve::draw_curve;
-pub use job::{resumable, run_job, Job, JobEnd, JobSpec};
+pub use job::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
 pub use metrics::{read_columns, MetricsCsv};
 
 /// This machine in words: CPU model, logical cores, memory (from /proc on Linux).
