@@ -14,7 +14,6 @@ use crate::obs::SensorLayout;
 use crate::obs::{ExpertLayout, WHEELED_ACTION};
 use crate::rl::ppo::Ppo;
 use crate::rl::storage::Rollout;
-use crate::sensors::HeightScan;
 use crate::terrain::HardGrid;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
@@ -178,11 +177,7 @@ pub struct LearnerBench {
 /// Times `epochs` single PPO epochs over a random rollout of the configured size
 /// (`env.num_envs × ppo.steps_per_env` samples in `ppo.minibatches` minibatches).
 pub fn learner(cfg: &WheelConfig, epochs: usize) -> LearnerBench {
-    let layout = ExpertLayout::wheeled(
-        HeightScan::new(&cfg.sensors.height_scan).len(),
-        cfg.sensors.route_hint,
-        cfg.sensors.body_limits,
-    );
+    let layout = ExpertLayout::of(cfg);
     let dev = train_device();
     dev.seed(0);
     let model = ActorCritic::new(layout.len, WHEELED_ACTION, &cfg.policy, &dev);

@@ -3,40 +3,13 @@
 
 mod common;
 
-use common::xnav;
+use common::{tiny_expert_config as tiny_config, xnav};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("xnav-train-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-/// The shipped configuration shrunk to a few small envs and a tiny network.
-fn tiny_config(dir: &Path) -> String {
-    let shipped =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/wheel.toml"))
-            .unwrap();
-    let mut text = String::new();
-    for line in shipped.lines() {
-        let key = line.split('=').next().unwrap_or("").trim();
-        let replaced = match key {
-            "num_envs" => "num_envs = 8",
-            "cols" => "cols = 2",
-            "steps_per_env" => "steps_per_env = 8",
-            "minibatches" => "minibatches = 2",
-            "epochs" => "epochs = 1",
-            "actor_hidden" => "actor_hidden = [16]",
-            "critic_hidden" => "critic_hidden = [16]",
-            "checkpoint_every" => "checkpoint_every = 2",
-            _ => line,
-        };
-        text.push_str(replaced);
-        text.push('\n');
-    }
-    let path = dir.join("tiny.toml");
-    std::fs::write(&path, text).unwrap();
-    path.to_string_lossy().into_owned()
 }
 
 fn metric_rows(run: &Path) -> Vec<String> {

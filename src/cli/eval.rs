@@ -8,7 +8,8 @@ use xnav::config::{DwaConfig, InferenceMode, WheelConfig};
 use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
 use xnav::env::RaySource;
 use xnav::eval::{
-    evaluate, level_table, table, CameraChoice, Oracle, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
+    evaluate, level_table, table, CameraChoice, Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS,
+    MAX_STEPS,
 };
 use xnav::policy::expert::SHIPPED;
 use xnav::policy::{nav_act, Dwa, Expert, NavActPolicy, Policy};
@@ -53,10 +54,14 @@ pub struct Args {
     /// How Nav-ACT turns chunks into actions (default: its configuration's, `te` for wheels).
     #[arg(long, value_enum)]
     inference: Option<InferenceMode>,
+    /// Nav-ACT's command deadband: a component within this share (0..=0.5) of the body's limit
+    /// of zero is zero (default: its configuration's `inference.deadband`).
+    #[arg(long, value_name = "SHARE", value_parser = deadband_share)]
+    deadband: Option<f32>,
     /// Write every figure and the settings as JSON.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
-    /// Draw the first layout with a few trials' paths.
+    /// Draw each robot's first three trials from above, every policy's path overlaid, with a legend.
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
 }
@@ -105,11 +110,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut policies = args
         .policy
         .iter()
-        .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference))
+        .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference, args.deadband))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
-    for (k, policy) in policies.iter_mut().enumerate() {
+    let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
+    for policy in policies.iter_mut() {
         let rays = match args.rays {
             _ if !policy.reads_rays() => RaySource::Off,
             Rays::Camera => RaySource::Camera,
@@ -117,14 +123,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Rays::Fast => RaySource::Fast,
         };
         rays_used.push(rays.name());
-        let plot = if k == 0 { args.plot.as_deref() } else { None };
         summaries.extend(evaluate(
             &cfg,
             &protocol,
             &robots,
             policy.as_mut(),
             rays,
-            plot,
+            plot.as_mut(),
         )?);
     }
     print!("{}", table(&summaries));
@@ -156,7 +161,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             message: format!("cannot write the JSON: {e}"),
         })?;
     }
-    if let Some(p) = &args.plot {
+    if let (Some(p), Some(plot)) = (&args.plot, &plot) {
+        plot.draw(p)?;
         println!("wrote {}", p.display());
     }
     Ok(())
@@ -169,6 +175,7 @@ fn load_policy(
     cfg: &WheelConfig,
     dwa_cfg: &DwaConfig,
     inference: Option<InferenceMode>,
+    deadband: Option<f32>,
 ) -> anyhow::Result<Box<dyn Policy>> {
     if name == "dwa" {
         return Ok(Box::new(Dwa::new(dwa_cfg.clone())));
@@ -184,6 +191,9 @@ fn load_policy(
         };
         if let Some(mode) = inference {
             policy.mode = mode;
+        }
+        if let Some(share) = deadband {
+            policy.deadband = share;
         }
         return Ok(Box::new(policy));
     }
@@ -205,6 +215,14 @@ fn load_policy(
         .into());
     }
     Ok(Box::new(expert))
+}
+
+/// `--deadband`: a share of the limits, 0..=0.5.
+fn deadband_share(text: &str) -> Result<f32, String> {
+    match text.parse::<f32>() {
+        Ok(v) if (0.0..=0.5).contains(&v) => Ok(v),
+        _ => Err(format!("`{text}` is not a share of the limits in 0..=0.5")),
+    }
 }
 
 /// Whether the checkpoint's metadata says it is Nav-ACT's.

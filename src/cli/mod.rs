@@ -3,6 +3,7 @@
 //! exit with 2 as well.
 
 mod bench;
+mod curve;
 mod distill;
 mod eval;
 mod preview;
@@ -39,6 +40,8 @@ enum Command {
     Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
+    /// Redraw a run's learning curve from its metrics.csv.
+    Curve(curve::Args),
     /// Measure throughput: env-steps per second of the simulator (wheeled or quadruped),
     /// samples per second of PPO.
     #[command(subcommand)]
@@ -60,6 +63,7 @@ pub fn main() -> ExitCode {
         Command::Preview(args) => preview::run(args),
         Command::Bench(b) => bench::run(b),
         Command::Robots => robots::run(),
+        Command::Curve(args) => curve::run(args),
         Command::Eval(args) => eval::run(args),
         Command::TrainExpert(args) => train::run(args),
         Command::Distill(args) => distill::run(args),
@@ -68,7 +72,14 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => match e.downcast_ref::<xnav::Error>() {
             Some(user) => {
-                eprintln!("error: {user}");
+                // Messages of other crates (a parser's, a loader's) may span lines: one line here.
+                let text = user.to_string();
+                let line: Vec<&str> = text
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty())
+                    .collect();
+                eprintln!("error: {}", line.join(" "));
                 ExitCode::from(2)
             }
             None => {

@@ -56,6 +56,11 @@ pub struct InferenceConfig {
     pub wheeled: InferenceMode,
     /// k of the ensemble's weights exp(−k·i).
     pub ensemble_k: f32,
+    /// A command component within this share of the body's limit of zero is zero, as the
+    /// wheeled expert's `policy.action_deadband` makes its own (absent from checkpoints made
+    /// before it: none).
+    #[serde(default)]
+    pub deadband: f32,
 }
 
 /// The chunk loss of eq. 5, or its L1 form.
@@ -160,6 +165,7 @@ impl Validate for DistillConfig {
         c.within("nav_act.chunk", n.chunk, 1, 64);
         c.within("nav_act.history", n.history, 1, 64);
         c.within("inference.ensemble_k", self.inference.ensemble_k, 0.0, 10.0);
+        c.within("inference.deadband", self.inference.deadband, 0.0, 0.5);
         let d = &self.dagger;
         c.within("dagger.num_envs", d.num_envs, 1, 65536);
         c.within(

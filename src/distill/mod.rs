@@ -10,4 +10,4 @@ mod runner;
 pub use buffer::{Aggregate, Batch};
 pub use dagger::{Dagger, DistillState, DistillStats, Mode};
 pub use learner::{chunk_loss, Learner};
-pub use runner::{distill, DistillOptions, DistillSummary};
+pub use runner::{distill, DistillOptions, DistillSummary, CURVE};

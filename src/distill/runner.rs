@@ -12,7 +12,9 @@ use crate::policy::expert::SHIPPED;
 use crate::policy::nav_act::NavActMeta;
 use crate::policy::Expert;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
+use crate::run::{
+    resumable, resume_path, run_job, Job, JobEnd, JobSpec, Panel, LEVEL_PANEL, SUCCESS_PANEL,
+};
 use std::path::{Path, PathBuf};
 
 const COLUMNS: [&str; 13] = [
@@ -32,7 +34,20 @@ const COLUMNS: [&str; 13] = [
 ];
 
 /// The panels of the learning curve, top to bottom.
-pub const CURVE: [&str; 4] = ["loss", "action_error", "success", "level"];
+pub const CURVE: [Panel; 4] = [
+    Panel {
+        column: "loss",
+        title: "Chunk loss of eq. 5: mean over the iteration's gradient steps",
+        y: "loss",
+    },
+    Panel {
+        column: "action_error",
+        title: "Student against expert: mean |command difference|",
+        y: "share of the limits",
+    },
+    SUCCESS_PANEL,
+    LEVEL_PANEL,
+];
 
 pub struct DistillOptions {
     pub out: PathBuf,
@@ -130,7 +145,9 @@ impl Job for Dagger {
 /// Puts the checkpoint `weights` (its `.safetensors`) back into a fresh `dagger`.
 fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
     let (stem, state_path) = resumable(weights)?;
-    let meta: NavActMeta = load_json(&stem.with_extension("json"))?;
+    let meta_path = stem.with_extension("json");
+    let meta: NavActMeta = load_json(&meta_path)?;
+    meta.check(&meta_path)?;
     if meta.layout != dagger.student.meta.layout || meta.config.nav_act != dagger.cfg.nav_act {
         return Err(Error::config(
             weights,

@@ -15,6 +15,7 @@ pub use failure::TrialClass;
 pub use geodesic::FreeMap;
 pub use metrics::{spl, success_rate, TrialResult};
 pub use oracle::Oracle;
+pub use plot::PathPlot;
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
 pub use report::{level_table, table, Summary};
 
@@ -25,20 +26,19 @@ use crate::policy::Policy;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Evaluates `policy` on each of `robots` (name, choice) under `protocol`; draws the first
-/// layout's paths into `plot` when given.
+/// Evaluates `policy` on each of `robots` (name, choice) under `protocol`; adds each robot's
+/// first trials' paths to `plot` when given.
 pub fn evaluate(
     cfg: &WheelConfig,
     protocol: &Protocol,
     robots: &[(String, RobotChoice)],
     policy: &mut dyn Policy,
     rays: RaySource,
-    plot: Option<&std::path::Path>,
+    mut plot: Option<&mut PathPlot>,
 ) -> Result<Vec<Summary>> {
     let sim = protocol.sim_config(cfg);
     let grid = Arc::new(protocol.layouts(&sim));
     let mut summaries = Vec::new();
-    let mut paths = Vec::new();
     for (name, robot) in robots {
         let t0 = Instant::now();
         let (trials, infeasible) = protocol.trials(&sim, &grid, robot);
@@ -53,10 +53,9 @@ pub fn evaluate(
             infeasible,
             t0.elapsed().as_secs_f64(),
         ));
-        paths.push(robot_paths);
-    }
-    if let Some(out) = plot {
-        plot::draw(&grid.subfields[0], &paths, out)?;
+        if let Some(plot) = plot.as_deref_mut() {
+            plot.add(&grid, &policy.name(), name, robot_paths);
+        }
     }
     Ok(summaries)
 }

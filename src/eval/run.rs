@@ -12,16 +12,18 @@ use crate::terrain::TerrainGrid;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
 
-/// Trials whose paths are kept for the plot: those on the first layout, at most this many.
-pub const PLOTTED: usize = 8;
+/// Trials whose paths are kept for the plot: each robot's first this many.
+pub const PLOTTED: usize = 3;
 
-/// A recorded path, for the plot.
+/// A recorded path, for the plot: where the base went (every 5th step and the last), where
+/// each contact began, and how the trial ended.
 #[derive(Clone, Debug)]
 pub struct Path {
     pub trial: usize,
     pub points: Vec<(f32, f32)>,
+    pub collisions: Vec<(f32, f32)>,
     pub goal: (f32, f32),
-    pub success: bool,
+    pub result: TrialResult,
 }
 
 /// Runs `trials` on `grid` with `policy`.
@@ -59,14 +61,13 @@ pub fn run(
             }
         })
         .collect();
-    let mut paths: Vec<Path> = (0..n)
-        .filter(|&i| trials[i].subfield == 0)
-        .take(PLOTTED)
+    let mut paths: Vec<Path> = (0..n.min(PLOTTED))
         .map(|i| Path {
             trial: i,
             points: vec![trials[i].episode.start],
+            collisions: Vec::new(),
             goal: trials[i].episode.goal,
-            success: false,
+            result: TrialResult::default(),
         })
         .collect();
     let mut settled = vec![0u32; n];
@@ -98,10 +99,12 @@ pub fn run(
             r.steps += 1;
             r.path_length += (pose.0 - last[i].0).hypot(pose.1 - last[i].1);
             last[i] = pose;
+            let path = paths.iter_mut().find(|p| p.trial == i);
             if info.collided {
                 r.collision_steps += 1;
                 r.collisions += !touching[i] as u32;
             }
+            let began = info.collided && !touching[i];
             touching[i] = info.collided;
             let distance = env.episode(i).distance_to_goal((pose.0, pose.1));
             if distance <= tolerance && r.time_to_goal.is_none() {
@@ -114,9 +117,12 @@ pub fn run(
             } else {
                 0
             };
-            if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {
+            if let Some(p) = path {
                 if r.steps.is_multiple_of(5) {
                     p.points.push((pose.0, pose.1));
+                }
+                if began {
+                    p.collisions.push((pose.0, pose.1));
                 }
             }
             let ended = info.outcome != Outcome::Running || settled[i] >= SETTLE_STEPS;
@@ -141,7 +147,7 @@ pub fn run(
                 progress.inc(1);
                 if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {
                     p.points.push((pose.0, pose.1));
-                    p.success = r.success;
+                    p.result = r.clone();
                 }
             }
         }

@@ -27,6 +27,25 @@ impl Normalizer {
         self.mean.len()
     }
 
+    /// What is wrong with a loaded normaliser for observations of `len` values, if anything:
+    /// the sizes, a value that is not finite, a negative variance.
+    pub fn fault(&self, len: usize) -> Option<String> {
+        if self.mean.len() != len || self.var.len() != len {
+            return Some(format!(
+                "its normaliser has {} means and {} variances for an observation of {len} values",
+                self.mean.len(),
+                self.var.len()
+            ));
+        }
+        let bad = |v: &f32| !v.is_finite();
+        if self.mean.iter().any(bad) || self.var.iter().any(|v| bad(v) || *v < 0.0) {
+            return Some(
+                "its normaliser holds a value that is not finite or a negative variance".into(),
+            );
+        }
+        None
+    }
+
     /// Folds a batch of rows into the running moments (Chan et al.'s parallel update).
     pub fn update(&mut self, rows: &[f32]) {
         let d = self.dim();

@@ -118,6 +118,15 @@ pub struct ExpertLayout {
 }
 
 impl ExpertLayout {
+    /// The layout an expert trained with `cfg` reads.
+    pub fn of(cfg: &crate::config::WheelConfig) -> Self {
+        Self::wheeled(
+            crate::sensors::HeightScan::new(&cfg.sensors.height_scan).len(),
+            cfg.sensors.route_hint,
+            cfg.sensors.body_limits,
+        )
+    }
+
     /// The wheeled expert's layout with a height scan of `scan_points` points, the route hint
     /// after it if `route`, and the body's limits after that if `limits`.
     pub fn wheeled(scan_points: usize, route: bool, limits: bool) -> Self {

@@ -4,10 +4,10 @@
 use super::{Embodiment, Policy};
 use crate::config::{NetConfig, WheelConfig};
 use crate::embodiment::WheeledBody;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
 use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
-use crate::run::checkpoint::{load_meta, load_weights, parse_meta};
+use crate::run::checkpoint::{check_meta, load_meta, load_weights, parse_meta};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -33,6 +33,26 @@ pub struct ExpertMeta {
     pub commit: String,
     /// The last iteration's row of `metrics.csv`.
     pub metrics: serde_json::Value,
+}
+
+impl ExpertMeta {
+    /// Checks the metadata read from `path`: its format, its configuration, that its layout
+    /// is the one its configuration gives, and its normaliser's size.
+    pub fn check(&self, path: &Path) -> Result<()> {
+        let expected = ExpertLayout::of(&self.config);
+        let fault = if self.layout != expected {
+            Some(format!(
+                "its observation layout ({} values, a height scan of {}) is not the one its configuration gives ({} values, {})",
+                self.layout.len,
+                self.layout.height_scan.len(),
+                expected.len,
+                expected.height_scan.len()
+            ))
+        } else {
+            self.normalizer.fault(self.layout.len)
+        };
+        check_meta(path, (&self.format, FORMAT), &self.config, fault)
+    }
 }
 
 /// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`: a
@@ -102,12 +122,7 @@ impl Expert {
         meta_path: &Path,
         name: String,
     ) -> Result<Self> {
-        if meta.format != FORMAT {
-            return Err(Error::config(
-                meta_path,
-                format!("format `{}` is not `{FORMAT}`", meta.format),
-            ));
-        }
+        meta.check(meta_path)?;
         let model = ActorCritic::new(
             meta.layout.len,
             WHEELED_ACTION,

@@ -6,10 +6,10 @@
 use super::temporal_ensemble::TemporalEnsemble;
 use super::{Embodiment, Policy};
 use crate::config::{DistillConfig, InferenceMode};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::nn::{device, values, NavAct, Normalizer};
 use crate::obs::{SensorLayout, UnifiedLayout, UNIFIED_ACTION};
-use crate::run::checkpoint::{load_meta, load_weights, parse_meta};
+use crate::run::checkpoint::{check_meta, load_meta, load_weights, parse_meta};
 use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -39,6 +39,23 @@ pub struct NavActMeta {
     pub metrics: serde_json::Value,
 }
 
+impl NavActMeta {
+    /// Checks the metadata read from `path`: its format, its configuration, that its layout
+    /// is the one its history length gives, and its normaliser's size.
+    pub fn check(&self, path: &Path) -> Result<()> {
+        let expected = UnifiedLayout::new(self.config.nav_act.history);
+        let fault = if self.layout != expected {
+            Some(format!(
+                "its observation layout ({} values) is not the one its configuration gives ({} values)",
+                self.layout.len, expected.len
+            ))
+        } else {
+            self.normalizer.fault(self.layout.len)
+        };
+        check_meta(path, (&self.format, FORMAT), &self.config, fault)
+    }
+}
+
 /// One env's memory, history and chunks.
 #[derive(Clone, Debug)]
 struct Student {
@@ -61,6 +78,8 @@ pub struct NavActPolicy {
     pub meta: NavActMeta,
     name: String,
     pub mode: InferenceMode,
+    /// The share of the limits within which a command component is zero.
+    pub deadband: f32,
     envs: Vec<Student>,
     scratch: Vec<f32>,
 }
@@ -94,12 +113,7 @@ impl NavActPolicy {
         meta_path: &Path,
         name: String,
     ) -> Result<Self> {
-        if meta.format != FORMAT {
-            return Err(Error::config(
-                meta_path,
-                format!("format `{}` is not `{FORMAT}`", meta.format),
-            ));
-        }
+        meta.check(meta_path)?;
         let model = NavAct::new(meta.layout.len, &meta.config.nav_act, &device());
         let model = load_weights(model, path, bytes)?;
         Ok(Self::new(model, meta, name))
@@ -109,6 +123,7 @@ impl NavActPolicy {
         NavActPolicy {
             model,
             mode: meta.config.inference.wheeled,
+            deadband: meta.config.inference.deadband,
             meta,
             name,
             envs: Vec::new(),
@@ -212,10 +227,18 @@ impl NavActPolicy {
         a
     }
 
-    /// A wheeled body's command `(v, ω)` from a unified action, within env `i`'s limits.
+    /// A wheeled body's command `(v, ω)` from a unified action, within env `i`'s limits; a
+    /// component within `deadband` of its limit of zero is zero.
     pub fn command(&self, i: usize, a: &[f32; UNIFIED_ACTION]) -> (f32, f32) {
         let (max_v, max_w) = self.envs[i].limits;
-        (a[0].clamp(-max_v, max_v), a[1].clamp(-max_w, max_w))
+        let component = |x: f32, max: f32| {
+            if x.abs() < self.deadband * max {
+                0.0
+            } else {
+                x.clamp(-max, max)
+            }
+        };
+        (component(a[0], max_v), component(a[1], max_w))
     }
 
     /// Env `i` executed `action`: it joins the history with the proprioception it acted on.

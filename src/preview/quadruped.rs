@@ -1,15 +1,19 @@
 //! `xnav preview --quadruped`: the hard terrains from above, and quadrupeds from the side.
 //!
-//! The top row shows one subfield of each configured terrain kind at the hardest level, its
-//! heights in colour (blue low, through green, to red high, over that field's range) with the
-//! obstacles' outlines; on each stands a sampled body (red, heading tick) with its 128 rays
-//! (purple) and its height-scan points (dark where the ground is lower than under the base,
-//! white where higher). The bottom row shows Go2, A1, ANYmal B and sampled FE and FEBK bodies
-//! from the left side, to scale, in the default pose (`side_view`).
+//! The top row shows one subfield of each configured terrain kind at the hardest level in metre
+//! axes, its heights in colour (blue low, through green, to red high, on the scale at the
+//! right, shared by the panels) with the obstacles' outlines; on each stands a sampled body
+//! (red, heading tick) with its 128 rays (purple) and its height-scan points (dark where the
+//! ground is lower than under the base, white where higher). The bottom row shows Go2, A1,
+//! ANYmal B and sampled FE and FEBK bodies from the left side, to scale, in the default pose
+//! (`side_view`). A legend names every colour.
 
-use super::{Sensors, GAP};
+use super::{Sensors, RAY_COLOUR};
 use crate::config::QuadrupedConfig;
-use crate::draw::{draw_failed, draw_heights, draw_obstacles, to_pixels, Area, DrawResult};
+use crate::draw::{
+    canvas, colour_scale, draw_failed, draw_heights, draw_obstacles, field_panel, font, legend,
+    to_pixels, Area, DrawResult, Swatch,
+};
 use crate::embodiment::{
     is_front, named_quadruped, sample_quadruped, side, LegLayout, QuadrupedBody, LEGS,
 };
@@ -17,15 +21,22 @@ use crate::env::{Bodies, QuadrupedEnv};
 use crate::error::{Error, Result};
 use crate::terrain::{layout_seed, HardField, HardGrid};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 use std::sync::Arc;
 
-const FIELD_PX: i32 = 300;
+const FIELD_PX: u32 = 340;
 const SIDE_PX: i32 = 260;
+const SCALE_W: u32 = 110;
+const LEGEND_H: u32 = 44;
 /// Metres the side views span, edge to edge.
 const SIDE_M: f32 = 1.4;
+const FRONT_NEAR: RGBColor = RGBColor(200, 40, 40);
+const HIND_NEAR: RGBColor = RGBColor(40, 60, 200);
+const FRONT_FAR: RGBColor = RGBColor(235, 170, 170);
+const HIND_FAR: RGBColor = RGBColor(170, 180, 235);
 
 /// Draws the quadruped preview of `cfg` into the PNG file `out`.
 pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
@@ -41,6 +52,15 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
             HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, last, seed)
         })
         .collect();
+    let lo = fields
+        .iter()
+        .flat_map(|f| f.raster.height.iter().copied())
+        .fold(f32::INFINITY, f32::min);
+    let hi = fields
+        .iter()
+        .flat_map(|f| f.raster.height.iter().copied())
+        .fold(f32::NEG_INFINITY, f32::max)
+        .max(lo + 1e-3);
     // One field per row, so env k stands on kind k.
     let grid = Arc::new(HardGrid {
         rows: fields.len(),
@@ -51,43 +71,82 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
     let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
     let env = QuadrupedEnv::new(&cfg, grid, bodies, true)?;
 
-    let mut gallery: Vec<QuadrupedBody> = ["go2", "a1", "anymal_b"]
+    let mut gallery: Vec<(String, QuadrupedBody)> = ["Go2", "A1", "ANYmal B"]
         .iter()
-        .map(|n| named_quadruped(n).map(|r| r.body))
+        .map(|n| {
+            let key = n.to_lowercase().replace(' ', "_");
+            named_quadruped(&key).map(|r| (n.to_string(), r.body))
+        })
         .collect::<Result<_>>()?;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.env.seed);
     for layout in [LegLayout::Fe, LegLayout::Febk] {
-        for ranges in [&cfg.small, &cfg.large] {
-            gallery.push(
+        for (class, ranges) in [("small", &cfg.small), ("large", &cfg.large)] {
+            let body =
                 sample_quadruped(ranges, layout, &mut rng).map_err(|message| Error::Robot {
                     source_name: format!("the {layout:?} quadruped ranges"),
                     message,
-                })?,
-            );
+                })?;
+            let name = format!("{layout:?}").to_uppercase();
+            gallery.push((format!("sampled {name}, {class}"), body));
         }
     }
 
-    let columns = kinds.len().max(gallery.len()) as i32;
-    let width = columns * (FIELD_PX.max(SIDE_PX) + GAP) + GAP;
-    let height = FIELD_PX + SIDE_PX + 3 * GAP;
     let fail = draw_failed(out, "preview");
-    let root = BitMapBackend::new(out, (width as u32, height as u32)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    let step = FIELD_PX.max(SIDE_PX) + GAP;
-    for i in 0..kinds.len() {
-        let area = root.clone().shrink(
-            (GAP + i as i32 * step, GAP),
-            (FIELD_PX as u32, FIELD_PX as u32),
-        );
-        draw_hard_field(&area, &env, i).map_err(|e| fail(&e))?;
+    let width =
+        (kinds.len() as u32 * FIELD_PX + SCALE_W).max(gallery.len() as u32 * SIDE_PX as u32);
+    let height = FIELD_PX + SIDE_PX as u32 + 30 + LEGEND_H + 34;
+    let root = canvas(out, (width, height)).map_err(|e| fail(&e))?;
+    let root = root
+        .titled(
+            &format!("Hard terrains at level {last} from above, and quadrupeds from the left side"),
+            font(20),
+        )
+        .map_err(|e| fail(&e))?;
+    let (top, rest) = root.split_vertically(FIELD_PX);
+    let (sides, key) = rest.split_vertically(SIDE_PX as u32 + 30);
+    let (fields_area, scale) = top.split_horizontally(kinds.len() as u32 * FIELD_PX);
+    for (i, panel) in fields_area
+        .split_evenly((1, kinds.len()))
+        .iter()
+        .enumerate()
+    {
+        let caption = format!("{:?}, level {last}", kinds[i]);
+        draw_hard_field(panel, &env, i, &caption, (lo, hi)).map_err(|e| fail(&e))?;
     }
-    for (k, body) in gallery.iter().enumerate() {
-        let area = root.clone().shrink(
-            (GAP + k as i32 * step, FIELD_PX + 2 * GAP),
-            (SIDE_PX as u32, SIDE_PX as u32),
+    colour_scale(
+        &scale,
+        (12, 60),
+        (22, 220),
+        (lo, hi),
+        "m",
+        "ground height",
+        heat,
+    )
+    .map_err(|e| fail(&e))?;
+    for (k, (name, body)) in gallery.iter().enumerate() {
+        let area = sides.clone().shrink(
+            (k as i32 * SIDE_PX, 0),
+            (SIDE_PX as u32, SIDE_PX as u32 + 30),
         );
+        let area = area.titled(name, font(15)).map_err(|e| fail(&e))?;
         side_view(&area, body, SIDE_PX).map_err(|e| fail(&e))?;
     }
+    legend(
+        &key,
+        (12, 20),
+        &[
+            (Swatch::Line(FRONT_NEAR), "front leg, near"),
+            (Swatch::Line(HIND_NEAR), "hind leg, near"),
+            (Swatch::Line(FRONT_FAR), "front, far"),
+            (Swatch::Line(HIND_FAR), "hind, far"),
+            (Swatch::Square(BLACK), "camera"),
+            (Swatch::Square(RED), "base from above"),
+            (Swatch::Line(RAY_COLOUR), "rays"),
+            (Swatch::Dot(RGBColor(30, 30, 30)), "scan: lower ground"),
+            (Swatch::Ring(BLACK), "scan: higher"),
+        ],
+    )
+    .map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))
 }
 
@@ -95,9 +154,11 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
 /// a fresh PNG file, `px` pixels square: `xnav preview --robot NAME --side`.
 pub fn draw_side(body: &QuadrupedBody, out: &Path, px: i32) -> Result<()> {
     let fail = draw_failed(out, "preview");
-    let root = BitMapBackend::new(out, (px as u32, px as u32)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| fail(&e))?;
-    side_view(&root, body, px).map_err(|e| fail(&e))?;
+    let root = canvas(out, (px as u32, px as u32 + 30)).map_err(|e| fail(&e))?;
+    let area = root
+        .titled("From the left side, default pose", font(15))
+        .map_err(|e| fail(&e))?;
+    side_view(&area, body, px).map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))
 }
 
@@ -112,13 +173,32 @@ fn heat(t: f32) -> RGBColor {
     RGBColor(mix(r), mix(g), mix(b))
 }
 
-fn draw_hard_field<'a>(root: &Area<'a>, env: &QuadrupedEnv, i: usize) -> DrawResult<'a> {
+/// Env `i`'s field in `panel` under `caption`, heights in `heat` over `(lo, hi)` m, with the
+/// body, its rays and its scan.
+fn draw_hard_field(
+    panel: &Area<'_>,
+    env: &QuadrupedEnv,
+    i: usize,
+    caption: &str,
+    (lo, hi): (f32, f32),
+) -> std::result::Result<(), String> {
     let field = &env.grid().fields[env.field(i)];
     let r = &field.raster;
-    let lo = r.height.iter().cloned().fold(f32::INFINITY, f32::min);
-    let hi = r.height.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
-    draw_heights(root, r, FIELD_PX, |h| heat((h - lo) / (hi - lo).max(1e-3)))?;
-    let to_px = to_pixels(r.size(), FIELD_PX);
+    let (plot, dims) = field_panel(panel, r.size(), caption).map_err(|e| e.to_string())?;
+    draw_hard_body(&plot, env, i, dims, |h| heat((h - lo) / (hi - lo))).map_err(|e| e.to_string())
+}
+
+fn draw_hard_body<'a>(
+    root: &Area<'a>,
+    env: &QuadrupedEnv,
+    i: usize,
+    dims: (i32, i32),
+    colour: impl Fn(f32) -> RGBColor,
+) -> DrawResult<'a> {
+    let field = &env.grid().fields[env.field(i)];
+    let r = &field.raster;
+    draw_heights(root, r, dims, colour)?;
+    let to_px = to_pixels(r.size(), dims);
     draw_obstacles(root, &field.obstacles, &to_px)?;
 
     let sim = env.sim(i);
@@ -165,7 +245,8 @@ fn draw_hard_field<'a>(root: &Area<'a>, env: &QuadrupedEnv, i: usize) -> DrawRes
 
 /// The body from its left side, to a scale of `SIDE_M` across `px` pixels: the ground line,
 /// the base box, the front camera (a black square), and each leg's hip–thigh–knee–foot chain
-/// with its foot sphere; the far (right) legs pale. A 10 cm bar sits in the lower left corner.
+/// with its foot sphere; the far (right) legs pale. A labelled 10 cm bar sits in the lower left
+/// corner.
 fn side_view<'a>(root: &Area<'a>, b: &QuadrupedBody, px: i32) -> DrawResult<'a> {
     let s = px as f32 / SIDE_M;
     let ground = -b.standing_height();
@@ -196,10 +277,10 @@ fn side_view<'a>(root: &Area<'a>, b: &QuadrupedBody, px: i32) -> DrawResult<'a> 
         let (points, _) = b.legs[i].chain(QuadrupedBody::leg_angles(&b.default_pose, i));
         let near = side(i) > 0.0;
         let colour = match (is_front(i), near) {
-            (true, true) => RGBColor(200, 40, 40),
-            (false, true) => RGBColor(40, 60, 200),
-            (true, false) => RGBColor(235, 170, 170),
-            (false, false) => RGBColor(170, 180, 235),
+            (true, true) => FRONT_NEAR,
+            (false, true) => HIND_NEAR,
+            (true, false) => FRONT_FAR,
+            (false, false) => HIND_FAR,
         };
         let line: Vec<(i32, i32)> = points.iter().map(|p| to_px(p.x, p.z)).collect();
         root.draw(&PathElement::new(line, colour.stroke_width(3)))?;
@@ -219,5 +300,10 @@ fn side_view<'a>(root: &Area<'a>, b: &QuadrupedBody, px: i32) -> DrawResult<'a> 
     root.draw(&PathElement::new(
         vec![(bar[0], bar[1]), (bar[0] + (0.1 * s) as i32, bar[1])],
         BLACK.stroke_width(3),
+    ))?;
+    root.draw(&Text::new(
+        "10 cm",
+        (bar[0] + (0.1 * s) as i32 + 6, bar[1]),
+        font(12).pos(Pos::new(HPos::Left, VPos::Center)),
     ))
 }

@@ -6,5 +6,5 @@ pub mod runner;
 pub mod storage;
 pub mod trainer;
 
-pub use runner::{train, RunOptions, RunSummary};
+pub use runner::{train, RunOptions, RunSummary, CURVE};
 pub use trainer::Trainer;

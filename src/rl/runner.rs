@@ -8,7 +8,9 @@ use crate::nn::{train_device, ActorCritic};
 use crate::obs::WHEELED_ACTION;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
-use crate::run::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
+use crate::run::{
+    resumable, resume_path, run_job, Job, JobEnd, JobSpec, Panel, LEVEL_PANEL, SUCCESS_PANEL,
+};
 use std::path::{Path, PathBuf};
 
 const COLUMNS: [&str; 19] = [
@@ -34,7 +36,20 @@ const COLUMNS: [&str; 19] = [
 ];
 
 /// The panels of the learning curve, top to bottom.
-pub const CURVE: [&str; 4] = ["success", "level", "mean_return", "entropy"];
+pub const CURVE: [Panel; 4] = [
+    SUCCESS_PANEL,
+    LEVEL_PANEL,
+    Panel {
+        column: "mean_return",
+        title: "Mean return of the episodes ended in the iteration",
+        y: "return",
+    },
+    Panel {
+        column: "entropy",
+        title: "Policy entropy: the Gaussian's, summed over the action's dimensions",
+        y: "entropy (nats)",
+    },
+];
 
 pub struct RunOptions {
     pub out: PathBuf,
@@ -136,7 +151,9 @@ impl Job for Trainer {
 /// A trainer continuing from the checkpoint `weights` (its `.safetensors`).
 pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, ResumeState)> {
     let (stem, state_path) = resumable(weights)?;
-    let meta: ExpertMeta = load_json(&stem.with_extension("json"))?;
+    let meta_path = stem.with_extension("json");
+    let meta: ExpertMeta = load_json(&meta_path)?;
+    meta.check(&meta_path)?;
     let state: ResumeState = load_json(&state_path)?;
     let mut trainer = Trainer::new(cfg);
     if meta.layout != trainer.layout {

@@ -74,11 +74,7 @@ impl Trainer {
     /// A fresh run: envs, a randomly initialised actor-critic (seeded by `train.seed`).
     pub fn new(cfg: &WheelConfig) -> Self {
         let env = VecEnv::training(cfg, RaySource::Off);
-        let layout = ExpertLayout::wheeled(
-            env.height_scan().len(),
-            cfg.sensors.route_hint,
-            cfg.sensors.body_limits,
-        );
+        let layout = ExpertLayout::of(cfg);
         let dev = train_device();
         dev.seed(cfg.train.seed);
         let model = ActorCritic::new(layout.len, WHEELED_ACTION, &cfg.policy, &dev);

@@ -4,6 +4,7 @@
 //! (burnpack). A manifest written after them (`seal`) makes the set whole: a kill between two
 //! files of one checkpoint leaves it unsealed or not matching its manifest (`verify`).
 
+use crate::config::{Check, Validate};
 use crate::error::{Error, Result};
 use burn::module::Module;
 use burn::optim::{ModuleOptimizer, OptimizerRecord};
@@ -179,6 +180,32 @@ pub fn parse_meta<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
         .map_err(|e| Error::config(path, format!("not a checkpoint's metadata: {e}")))
 }
 
+/// Checks what a checkpoint's metadata at `path` says before weights are built from it: the
+/// format tag `found` is `wanted`, its configuration's values are in range, and `fault` (what
+/// the caller found wrong with its layout or normaliser) is none.
+pub fn check_meta(
+    path: &Path,
+    (found, wanted): (&str, &str),
+    config: &impl Validate,
+    fault: Option<String>,
+) -> Result<()> {
+    if found != wanted {
+        return Err(Error::config(
+            path,
+            format!("format `{found}` is not `{wanted}`"),
+        ));
+    }
+    let mut check = Check::default();
+    config.validate(&mut check);
+    if let Some(m) = check.into_error() {
+        return Err(Error::config(path, format!("its configuration: {m}")));
+    }
+    match fault {
+        Some(m) => Err(Error::config(path, m)),
+        None => Ok(()),
+    }
+}
+
 /// The metadata `NAME.json` beside the checkpoint `NAME.safetensors`, its path, and the name
 /// reports give the policy (the file's stem).
 pub fn load_meta<T: DeserializeOwned>(weights: &Path) -> Result<(T, PathBuf, String)> {
@@ -219,7 +246,10 @@ pub fn load_weights<M: Module>(mut model: M, path: &Path, bytes: Option<&[u8]>) 
         Some(b) => SafetensorsStore::from_bytes(Some(b.to_vec())),
         None => SafetensorsStore::from_file(path),
     };
-    let mut store = store.with_from_adapter(PyTorchToBurnAdapter);
+    // Shapes are checked below, to name the first tensor that does not fit in one line.
+    let mut store = store
+        .with_from_adapter(PyTorchToBurnAdapter)
+        .validate(false);
     let applied = model
         .load_from(&mut store)
         .map_err(|e| Error::config(path, format!("cannot load the weights: {e}")))?;
@@ -229,7 +259,11 @@ pub fn load_weights<M: Module>(mut model: M, path: &Path, bytes: Option<&[u8]>) 
     if !applied.errors.is_empty() {
         return Err(Error::config(
             path,
-            format!("weights of the wrong shape: {:?}", applied.errors[0]),
+            format!(
+                "weights of the wrong shape for its metadata's sizes ({} tensors): {}",
+                applied.errors.len(),
+                applied.errors[0]
+            ),
         ));
     }
     Ok(model)

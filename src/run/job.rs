@@ -2,7 +2,7 @@
 //! bar, Ctrl-C, `metrics.csv`, atomic checkpoints, the learning curve and the provenance file.
 
 use super::checkpoint::{newest_complete, save_json, seal, unseal, verify};
-use super::{commit, draw_curve, machine, read_columns, MetricsCsv};
+use super::{commit, draw_curve, machine, read_columns, MetricsCsv, Panel};
 use crate::error::{Error, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
@@ -63,7 +63,7 @@ pub struct JobSpec<'a> {
     pub out: &'a Path,
     pub columns: &'a [&'a str],
     /// The learning curve's panels, top to bottom.
-    pub curve: &'a [&'a str],
+    pub curve: &'a [Panel],
     pub iterations: usize,
     pub checkpoint_every: usize,
     /// A resumed run: the wall time of the run before.

@@ -60,12 +60,28 @@ impl MetricsCsv {
     }
 }
 
-/// Reads the columns `names` of a metrics file written by `MetricsCsv`.
-pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f32>>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Output {
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Output {
         file: path.to_path_buf(),
         message: format!("cannot read: {e}"),
-    })?;
+    })
+}
+
+/// The column names of the CSV at `path`.
+pub fn read_header(path: &Path) -> Result<Vec<String>> {
+    let text = read(path)?;
+    Ok(text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::to_string)
+        .collect())
+}
+
+/// Reads the columns `names` of a metrics file written by `MetricsCsv`.
+pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f32>>> {
+    let text = read(path)?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     let idx: Vec<Option<usize>> = names

@@ -6,9 +6,9 @@ mod curve;
 mod job;
 mod metrics;
 
-pub use curve::draw_curve;
+pub use curve::{draw_curve, Panel, LEVEL_PANEL, SUCCESS_PANEL};
 pub use job::{resumable, resume_path, run_job, Job, JobEnd, JobSpec};
-pub use metrics::{read_columns, MetricsCsv};
+pub use metrics::{read_columns, read_header, MetricsCsv};
 
 /// This machine in words: CPU model, logical cores, memory (from /proc on Linux).
 pub fn machine() -> String {

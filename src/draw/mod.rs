@@ -1,5 +1,10 @@
-//! Drawing on the PNG pictures (`xnav preview`, `xnav eval --plot`): a subfield from above, its
-//! obstacles, and bodies' footprints.
+//! Drawing on the PNG pictures (`xnav preview`, `xnav eval --plot`, the learning curves): the
+//! canvas with its embedded font, a subfield from above in metre axes, its obstacles, and
+//! bodies' footprints.
+
+mod text;
+
+pub use text::{colour_scale, font, legend, Swatch};
 
 use crate::embodiment::{WheeledBody, WheeledShape};
 use crate::error::Error;
@@ -9,8 +14,9 @@ use std::fmt::Display;
 use std::path::Path;
 
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-pub type DrawResult<'a> =
-    std::result::Result<(), DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>>;
+/// What drawing on a bitmap can fail with.
+pub type DrawError<'a> = DrawingAreaErrorKind<<BitMapBackend<'a> as DrawingBackend>::ErrorType>;
+pub type DrawResult<'a> = std::result::Result<(), DrawError<'a>>;
 
 /// The error for a picture (`what`: "preview", "plot", ...) that could not be drawn into `out`.
 pub fn draw_failed<'p>(out: &'p Path, what: &'p str) -> impl Fn(&dyn Display) -> Error + 'p {
@@ -20,41 +26,87 @@ pub fn draw_failed<'p>(out: &'p Path, what: &'p str) -> impl Fn(&dyn Display) ->
     }
 }
 
-/// Maps subfield coordinates of a field of edge `size` drawn `field_px` wide onto pixels.
-pub fn to_pixels(size: f32, field_px: i32) -> impl Fn(f32, f32) -> (i32, i32) + Copy {
-    let s = field_px as f32 / size;
-    move |x: f32, y: f32| ((x * s) as i32, ((size - y) * s) as i32)
+/// A white `w` × `h` PNG canvas at `out`, with the embedded font registered.
+pub fn canvas(out: &Path, (w, h): (u32, u32)) -> std::result::Result<Area<'_>, String> {
+    text::register_font();
+    let root = BitMapBackend::new(out, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    Ok(root)
+}
+
+/// A field of edge `size` m in `area`: `caption` above, x and y axes in metres below and left;
+/// returns the plotting area (pixels from its top-left corner, drawing clipped to it) and its
+/// width and height in pixels, for `to_pixels`.
+pub fn field_panel<'a>(
+    area: &Area<'a>,
+    size: f32,
+    caption: &str,
+) -> std::result::Result<(Area<'a>, (i32, i32)), DrawError<'a>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, font(15))
+        .margin(4)
+        .margin_right(24)
+        .x_label_area_size(34)
+        .y_label_area_size(40)
+        .build_cartesian_2d(0f32..size, 0f32..size)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .x_labels(5)
+        .y_labels(5)
+        .label_style(font(12))
+        .axis_desc_style(font(13))
+        .draw()?;
+    let plot = chart.plotting_area().strip_coord_spec();
+    let (w, h) = plot.dim_in_pixel();
+    Ok((plot, (w as i32, h as i32)))
+}
+
+/// Maps subfield coordinates of a field of edge `size` drawn `(w, h)` pixels onto pixels.
+pub fn to_pixels(size: f32, (w, h): (i32, i32)) -> impl Fn(f32, f32) -> (i32, i32) + Copy {
+    let (sx, sy) = (w as f32 / size, h as f32 / size);
+    move |x: f32, y: f32| ((x * sx) as i32, ((size - y) * sy) as i32)
+}
+
+/// The grey of a wheeled subfield's height `h` m: white floor, darker up to 1 m and above.
+pub fn field_grey(h: f32) -> RGBColor {
+    let g = (245.0 - 150.0 * h.clamp(0.0, 1.0)) as u8;
+    RGBColor(g, g, g)
 }
 
 /// The height raster in grey, a frame, and every obstacle's outline, filling `root`.
-pub fn draw_field<'a>(root: &Area<'a>, field: &Subfield, field_px: i32) -> DrawResult<'a> {
-    draw_heights(root, &field.raster, field_px, |h| {
-        let g = (245.0 - 150.0 * h.min(1.0)) as u8;
-        RGBColor(g, g, g)
-    })?;
-    draw_obstacles(root, &field.obstacles, &to_pixels(field.size(), field_px))
+pub fn draw_field<'a>(root: &Area<'a>, field: &Subfield, dims: (i32, i32)) -> DrawResult<'a> {
+    draw_heights(root, &field.raster, dims, field_grey)?;
+    draw_obstacles(root, &field.obstacles, &to_pixels(field.size(), dims))
 }
 
-/// Each pixel of a `field_px` square in `colour(height)` of the raster under it, and a frame.
+/// Each pixel of a `(w, h)` rectangle in `colour(height)` of the raster under it, and a frame.
 pub fn draw_heights<'a>(
     root: &Area<'a>,
     raster: &Raster,
-    field_px: i32,
+    (w, h): (i32, i32),
     colour: impl Fn(f32) -> RGBColor,
 ) -> DrawResult<'a> {
     let size = raster.size();
-    let s = field_px as f32 / size;
-    for py in 0..field_px {
-        for px in 0..field_px {
-            let (x, y) = ((px as f32 + 0.5) / s, size - (py as f32 + 0.5) / s);
+    let (sx, sy) = (w as f32 / size, h as f32 / size);
+    for py in 0..h {
+        for px in 0..w {
+            let (x, y) = ((px as f32 + 0.5) / sx, size - (py as f32 + 0.5) / sy);
             root.draw_pixel((px, py), &colour(raster.height_at(x, y)))?;
         }
     }
     root.draw(&Rectangle::new(
-        [(0, 0), (field_px - 1, field_px - 1)],
+        [(0, 0), (w - 1, h - 1)],
         BLACK.stroke_width(1),
     ))
 }
+
+/// The outline colours of the obstacles' shapes.
+pub const BOX_COLOUR: RGBColor = BLUE;
+pub const PYRAMID_COLOUR: RGBColor = RGBColor(240, 140, 0);
+pub const CYLINDER_COLOUR: RGBColor = RGBColor(0, 150, 60);
 
 /// Each obstacle's outline in its shape's colour: boxes blue, pyramids orange, cylinders green.
 pub fn draw_obstacles<'a>(
@@ -81,20 +133,21 @@ fn draw_obstacle<'a>(
             .collect()
     };
     match o.shape {
-        ObstacleShape::Box { hx, hy } => {
-            root.draw(&PathElement::new(corners(hx, hy), BLUE.stroke_width(2)))
-        }
+        ObstacleShape::Box { hx, hy } => root.draw(&PathElement::new(
+            corners(hx, hy),
+            BOX_COLOUR.stroke_width(2),
+        )),
         ObstacleShape::Pyramid { hx, hy } => {
             let ring = corners(hx, hy);
             root.draw(&PathElement::new(
                 ring.clone(),
-                RGBColor(240, 140, 0).stroke_width(2),
+                PYRAMID_COLOUR.stroke_width(2),
             ))?;
             let apex = to_px(o.x, o.y);
             for p in &ring[..4] {
                 root.draw(&PathElement::new(
                     vec![*p, apex],
-                    RGBColor(240, 140, 0).stroke_width(1),
+                    PYRAMID_COLOUR.stroke_width(1),
                 ))?;
             }
             Ok(())
@@ -106,10 +159,7 @@ fn draw_obstacle<'a>(
                     to_px(o.x + radius * a.cos(), o.y + radius * a.sin())
                 })
                 .collect();
-            root.draw(&PathElement::new(
-                ring,
-                RGBColor(0, 150, 60).stroke_width(2),
-            ))
+            root.draw(&PathElement::new(ring, CYLINDER_COLOUR.stroke_width(2)))
         }
     }
 }
