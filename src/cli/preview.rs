@@ -34,7 +34,7 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(name) = &args.robot {
         let robot = named_quadruped(name)?;
-        xnav::preview::draw_side(&robot.body, &args.out, 600)?;
+        xnav::preview::draw_side(&robot.body, &robot.name, &args.out, 600)?;
     } else if args.quadruped {
         let cfg = config_or(args.config.as_deref(), QuadrupedConfig::shipped)?;
         xnav::preview::draw_quadrupeds(&cfg, &args.out)?;

@@ -31,6 +31,14 @@ const FIELD_PX: u32 = 340;
 const SIDE_PX: i32 = 260;
 const SCALE_W: u32 = 110;
 const LEGEND_H: u32 = 44;
+/// What the colours of a side view mean.
+const SIDE_KEY: [(Swatch, &str); 5] = [
+    (Swatch::Line(FRONT_NEAR), "front leg, near"),
+    (Swatch::Line(HIND_NEAR), "hind leg, near"),
+    (Swatch::Line(FRONT_FAR), "front, far"),
+    (Swatch::Line(HIND_FAR), "hind, far"),
+    (Swatch::Square(BLACK), "camera"),
+];
 /// Metres the side views span, edge to edge.
 const SIDE_M: f32 = 1.4;
 const FRONT_NEAR: RGBColor = RGBColor(200, 40, 40);
@@ -135,11 +143,11 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
         &key,
         (12, 20),
         &[
-            (Swatch::Line(FRONT_NEAR), "front leg, near"),
-            (Swatch::Line(HIND_NEAR), "hind leg, near"),
-            (Swatch::Line(FRONT_FAR), "front, far"),
-            (Swatch::Line(HIND_FAR), "hind, far"),
-            (Swatch::Square(BLACK), "camera"),
+            SIDE_KEY[0],
+            SIDE_KEY[1],
+            SIDE_KEY[2],
+            SIDE_KEY[3],
+            SIDE_KEY[4],
             (Swatch::Square(RED), "base from above"),
             (Swatch::Line(RAY_COLOUR), "rays"),
             (Swatch::Dot(RGBColor(30, 30, 30)), "scan: lower ground"),
@@ -151,14 +159,21 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
 }
 
 /// Draws one body from its left side (x forward to the right, z up) in the default pose onto
-/// a fresh PNG file, `px` pixels square: `xnav preview --robot NAME --side`.
-pub fn draw_side(body: &QuadrupedBody, out: &Path, px: i32) -> Result<()> {
+/// a fresh PNG file, `px` pixels wide, titled with its `name`, with the legend of its colours:
+/// `xnav preview --robot NAME --side`.
+pub fn draw_side(body: &QuadrupedBody, name: &str, out: &Path, px: i32) -> Result<()> {
     let fail = draw_failed(out, "preview");
-    let root = canvas(out, (px as u32, px as u32 + 30)).map_err(|e| fail(&e))?;
-    let area = root
-        .titled("From the left side, default pose", font(15))
+    let root = canvas(out, (px as u32, px as u32 + 30 + 56)).map_err(|e| fail(&e))?;
+    let (view, key) = root.split_vertically(px as u32 + 30);
+    let area = view
+        .titled(
+            &format!("{name} from the left side, default pose"),
+            font(15),
+        )
         .map_err(|e| fail(&e))?;
     side_view(&area, body, px).map_err(|e| fail(&e))?;
+    legend(&key, (8, 14), &SIDE_KEY[..2]).map_err(|e| fail(&e))?;
+    legend(&key, (8, 40), &SIDE_KEY[2..]).map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))
 }
 
