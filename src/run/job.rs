@@ -142,14 +142,14 @@ pub fn run_job<J: Job>(
         interrupted = stop.load(Ordering::SeqCst);
         let n = job.done();
         if n.is_multiple_of(spec.checkpoint_every) || interrupted || n == spec.iterations {
-            for stem in [dir.join(format!("iter_{n:06}")), dir.join("latest")] {
-                unseal(&stem)?;
-                let weights = job.save(&stem, &last, wall, &commit)?;
-                seal(&stem, n)?;
-                if stem.ends_with(format!("iter_{n:06}")) {
-                    checkpoint = weights;
-                }
-            }
+            let save = |stem: &Path| -> Result<PathBuf> {
+                unseal(stem)?;
+                let weights = job.save(stem, &last, wall, &commit)?;
+                seal(stem, n)?;
+                Ok(weights)
+            };
+            checkpoint = save(&dir.join(format!("iter_{n:06}")))?;
+            save(&dir.join("latest"))?;
         }
         if interrupted {
             break;
