@@ -5,7 +5,7 @@
 //! a value out of range, the key).
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::path::Path;
 use xnav::config::{
     parse, DistillConfig, DwaConfig, QuadrupedConfig, QuadrupedSidecar, RobotConfig, Validate,
@@ -54,11 +54,16 @@ const CONFIGS: [&str; 6] = [
     "configs/paper/distill.toml",
 ];
 
-fn sidecars() -> Vec<String> {
-    WHEELED
+/// The shipped configurations and every named robot's sidecar.
+fn config_files() -> Vec<String> {
+    let sidecars = WHEELED
         .iter()
         .chain(QUADRUPEDS.iter())
-        .map(|r| format!("assets/robots/{r}.toml"))
+        .map(|r| format!("assets/robots/{r}.toml"));
+    CONFIGS
+        .iter()
+        .map(|s| s.to_string())
+        .chain(sidecars)
         .collect()
 }
 
@@ -147,22 +152,19 @@ fn mutate(text: &str, mutations: &[Mutation]) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
+/// A runner of `cases` cases from a fixed seed, so every run (and CI) tries the same inputs.
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new(Config {
+    let config = Config {
         cases,
         failure_persistence: None,
         ..Config::default()
-    })
+    };
+    TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
 }
 
 #[test]
 fn mutated_configurations_and_sidecars_never_panic_and_are_rejected_in_shape() {
-    let files: Vec<String> = CONFIGS
-        .iter()
-        .map(|s| s.to_string())
-        .chain(sidecars())
-        .collect();
-    for file in &files {
+    for file in &config_files() {
         let text = read(file);
         load_config(file, &text).unwrap_or_else(|e| panic!("the shipped {file}: {e}"));
         runner(300)
@@ -285,12 +287,7 @@ fn nan_inf_negative_zero_and_huge_values_in_every_numeric_key_are_rejected_or_ta
         "4294967297",
     ];
     let mut cases = 0;
-    let files: Vec<String> = CONFIGS
-        .iter()
-        .map(|s| s.to_string())
-        .chain(sidecars())
-        .collect();
-    for file in &files {
+    for file in &config_files() {
         let text = read(file);
         let lines: Vec<&str> = text.lines().collect();
         let keys = numeric_keys(&text);
@@ -320,4 +317,21 @@ fn nan_inf_negative_zero_and_huge_values_in_every_numeric_key_are_rejected_or_ta
         }
     }
     assert!(cases > 2000, "only {cases} cases");
+}
+
+/// Found by the battery with a random seed: a mass of 1e39 kg parses as f64 but is infinite in
+/// the body's f32.
+#[test]
+fn a_mass_beyond_f32_is_rejected() {
+    let file = "assets/robots/jackal.urdf";
+    let text = read(file);
+    let at = text.find("<mass value=\"").unwrap() + "<mass value=\"".len();
+    let huge = format!(
+        "{}1e39{}",
+        &text[..at],
+        &text[at + text[at..].find('"').unwrap()..]
+    );
+    let e = UrdfBody::parse(&huge, file).unwrap_err();
+    assert_shaped(&e, file);
+    assert!(e.to_string().contains("mass"), "{e}");
 }

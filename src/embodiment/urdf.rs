@@ -34,9 +34,11 @@ impl UrdfBody {
         let poses = link_poses(&robot).map_err(fail)?;
 
         let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
-        if !(mass > 0.0 && mass.is_finite()) {
+        // The body keeps it in f32, where 1e39 kg is already infinite.
+        if !(mass > 0.0 && (mass as f32).is_finite()) {
             return Err(fail(format!(
-                "the links' <inertial> masses sum to {mass} kg; at least one link needs a positive mass"
+                "the links' <inertial> masses sum to {mass} kg; they must sum to a positive mass \
+                 below 3.4e38 kg"
             )));
         }
 
@@ -100,6 +102,11 @@ impl UrdfBody {
             ));
         }
         let extent = hi - lo;
+        if !extent.is_finite() {
+            return Err(fail(
+                "a <collision> geometry is too large to measure (not finite in f32)".into(),
+            ));
+        }
         // A round robot: its root link is an upright cylinder that holds the whole footprint.
         let shape = match root_cylinder {
             Some(r) if extent.x.max(extent.y) <= 2.0 * r + 1e-3 => WheeledShape::Cylinder,
