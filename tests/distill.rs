@@ -14,9 +14,7 @@ use xnav::policy::{Embodiment, NavActPolicy, Policy};
 use xnav::run::checkpoint::{save_json, save_weights};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("xnav-distill-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("distill", name)
 }
 
 /// The shipped configuration with a tiny Nav-ACT, few envs and small batches; `edit` may

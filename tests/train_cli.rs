@@ -7,9 +7,7 @@ use common::{tiny_expert_config as tiny_config, xnav};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("xnav-train-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("train", name)
 }
 
 fn metric_rows(run: &Path) -> Vec<String> {

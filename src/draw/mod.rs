@@ -103,6 +103,20 @@ pub fn draw_heights<'a>(
     ))
 }
 
+/// The pixels of a closed circle of `radius` m around `(x, y)`, in 48 segments.
+pub fn circle(
+    (x, y): (f32, f32),
+    radius: f32,
+    to_px: &impl Fn(f32, f32) -> (i32, i32),
+) -> Vec<(i32, i32)> {
+    (0..=48)
+        .map(|k| {
+            let a = k as f32 / 48.0 * std::f32::consts::TAU;
+            to_px(x + radius * a.cos(), y + radius * a.sin())
+        })
+        .collect()
+}
+
 /// The outline colours of the obstacles' shapes.
 pub const BOX_COLOUR: RGBColor = BLUE;
 pub const PYRAMID_COLOUR: RGBColor = RGBColor(240, 140, 0);
@@ -152,15 +166,10 @@ fn draw_obstacle<'a>(
             }
             Ok(())
         }
-        ObstacleShape::Cylinder { radius } => {
-            let ring: Vec<(i32, i32)> = (0..=32)
-                .map(|k| {
-                    let a = k as f32 / 32.0 * std::f32::consts::TAU;
-                    to_px(o.x + radius * a.cos(), o.y + radius * a.sin())
-                })
-                .collect();
-            root.draw(&PathElement::new(ring, CYLINDER_COLOUR.stroke_width(2)))
-        }
+        ObstacleShape::Cylinder { radius } => root.draw(&PathElement::new(
+            circle((o.x, o.y), radius, to_px),
+            CYLINDER_COLOUR.stroke_width(2),
+        )),
     }
 }
 
@@ -179,12 +188,7 @@ pub fn draw_body<'a>(
             let (hx, hy) = (0.5 * b.length, 0.5 * b.width);
             vec![at(-hx, -hy), at(hx, -hy), at(hx, hy), at(-hx, hy)]
         }
-        WheeledShape::Cylinder => (0..32)
-            .map(|k| {
-                let a = k as f32 / 32.0 * std::f32::consts::TAU;
-                at(0.5 * b.length * a.cos(), 0.5 * b.length * a.sin())
-            })
-            .collect(),
+        WheeledShape::Cylinder => circle((x, y), 0.5 * b.length, to_px),
     };
     root.draw(&Polygon::new(outline, colour.mix(0.8).filled()))?;
     root.draw(&PathElement::new(

@@ -8,8 +8,8 @@
 use super::run::{Path, PLOTTED};
 use crate::config::WheelConfig;
 use crate::draw::{
-    canvas, draw_failed, draw_field, field_grey, field_panel, font, legend, to_pixels, Swatch,
-    BOX_COLOUR, CYLINDER_COLOUR, PYRAMID_COLOUR,
+    canvas, circle, draw_failed, draw_field, field_grey, field_panel, font, legend, to_pixels,
+    Swatch, BOX_COLOUR, CYLINDER_COLOUR, PYRAMID_COLOUR,
 };
 use crate::error::Result;
 use crate::terrain::TerrainGrid;
@@ -119,12 +119,7 @@ impl PathPlot {
         draw_field(&plot, field, dims).map_err(e)?;
         let to_px = to_pixels(field.size(), dims);
         let (gx, gy) = first.goal;
-        let ring: Vec<(i32, i32)> = (0..=48)
-            .map(|k| {
-                let a = k as f32 / 48.0 * std::f32::consts::TAU;
-                to_px(gx + self.tolerance * a.cos(), gy + self.tolerance * a.sin())
-            })
-            .collect();
+        let ring = circle((gx, gy), self.tolerance, &to_px);
         plot.draw(&PathElement::new(ring, BLACK.stroke_width(1)))
             .map_err(e)?;
         plot.draw(&Cross::new(to_px(gx, gy), 6, BLACK.stroke_width(2)))

@@ -9,8 +9,8 @@
 
 use crate::config::WheelConfig;
 use crate::draw::{
-    canvas, colour_scale, draw_body, draw_failed, draw_field, field_grey, field_panel, font,
-    legend, to_pixels, Area, DrawResult, Swatch, BOX_COLOUR, CYLINDER_COLOUR, PYRAMID_COLOUR,
+    canvas, circle, colour_scale, draw_body, draw_failed, draw_field, field_grey, field_panel,
+    font, legend, to_pixels, Area, DrawResult, Swatch, BOX_COLOUR, CYLINDER_COLOUR, PYRAMID_COLOUR,
 };
 use crate::embodiment::WheeledBody;
 use crate::env::{RaySource, VecEnv};
@@ -176,13 +176,7 @@ fn draw_subfield<'a>(
 
     draw_field(root, field, dims).map_err(e)?;
     let c = 0.5 * size;
-    let ring: Vec<(i32, i32)> = (0..=64)
-        .map(|k| {
-            let a = k as f32 / 64.0 * std::f32::consts::TAU;
-            let rad = field.start_radius();
-            to_px(c + rad * a.cos(), c + rad * a.sin())
-        })
-        .collect();
+    let ring = circle((c, c), field.start_radius(), &to_px);
     root.draw(&PathElement::new(
         ring,
         RGBColor(120, 120, 120).stroke_width(1),

@@ -36,11 +36,19 @@ pub fn atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Resul
     std::fs::create_dir_all(dir).map_err(|e| output(dir, format!("cannot create: {e}")))?;
     let tmp = temporary(path);
     write(&tmp)?;
-    let sync = |p: &Path| std::fs::File::open(p).and_then(|f| f.sync_all());
-    sync(&tmp).map_err(|e| output(&tmp, format!("cannot sync: {e}")))?;
+    std::fs::File::open(&tmp)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| output(&tmp, format!("cannot sync: {e}")))?;
     std::fs::rename(&tmp, path)
         .map_err(|e| output(path, format!("cannot rename into place: {e}")))?;
-    sync(dir).map_err(|e| output(dir, format!("cannot sync the folder: {e}")))
+    sync_folder(dir)
+}
+
+/// Syncs the folder `dir`, so that a rename or removal in it survives a crash.
+fn sync_folder(dir: &Path) -> Result<()> {
+    std::fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| output(dir, format!("cannot sync the folder: {e}")))
 }
 
 /// The files of a checkpoint `stem.*`, as every job writes them.
@@ -95,10 +103,7 @@ pub fn unseal(stem: &Path) -> Result<()> {
         }
         _ => {}
     }
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::File::open(dir)
-        .and_then(|f| f.sync_all())
-        .map_err(|e| output(dir, format!("cannot sync the folder: {e}")))
+    sync_folder(path.parent().unwrap_or(Path::new(".")))
 }
 
 /// Seals the checkpoint `stem.*` of `iteration` once all its files are written.

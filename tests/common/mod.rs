@@ -1,6 +1,6 @@
 //! What the command-line tests share.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Runs the `xnav` binary with `args`: its exit status, stdout and stderr.
@@ -42,4 +42,12 @@ pub fn tiny_expert_config(dir: &Path) -> String {
     let path = dir.join("tiny.toml");
     std::fs::write(&path, text).unwrap();
     path.to_string_lossy().into_owned()
+}
+
+/// A fresh scratch folder `xnav-KIND-PID-NAME` under the temporary directory.
+#[allow(dead_code)] // used by the tests that write files, not by every test crate
+pub fn scratch(kind: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("xnav-{kind}-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }
