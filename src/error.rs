@@ -17,6 +17,9 @@ pub enum Error {
         source_name: String,
         message: String,
     },
+    /// A command-line flag whose value is not allowed; `message` says what is.
+    #[error("{flag}: {message}")]
+    Flag { flag: String, message: String },
     /// A file the program had to write could not be written.
     #[error("{}: {message}", file.display())]
     Output { file: PathBuf, message: String },

@@ -4,6 +4,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use xnav::config::{ActivationKind, NetConfig, WheelConfig};
+use xnav::env::TrainEnv;
 use xnav::nn::{device, matrix, sample_component, train_device, values, ActorCritic};
 use xnav::policy::{Embodiment, Expert, Policy};
 use xnav::rl::ppo::Ppo;
@@ -100,7 +101,7 @@ fn scratch(name: &str) -> std::path::PathBuf {
 #[test]
 fn a_saved_expert_loads_back_to_the_same_actions() {
     let cfg = tiny_config();
-    let mut trainer = Trainer::new(&cfg);
+    let mut trainer = Trainer::new(&cfg).unwrap();
     let stats = trainer.iteration();
     let stem = scratch("save").join("expert");
     let weights = save_checkpoint(&trainer, &stem, &stats, 1.0, "test").unwrap();
@@ -111,10 +112,11 @@ fn a_saved_expert_loads_back_to_the_same_actions() {
         trainer.meta("test".into(), serde_json::Value::Null),
         "original".into(),
     );
-    let n = trainer.env.num_envs();
+    let env = &mut trainer.env.env;
+    let n = env.num_envs();
     let robots: Vec<Embodiment> = (0..n)
         .map(|i| Embodiment {
-            body: trainer.env.body(i).clone(),
+            body: env.body(i).clone(),
             ray_origin: (0.0, 0.0),
         })
         .collect();
@@ -123,10 +125,10 @@ fn a_saved_expert_loads_back_to_the_same_actions() {
     for _ in 0..3 {
         loaded.reset(&robots, cfg.env.control_dt);
         original.reset(&robots, cfg.env.control_dt);
-        loaded.act(trainer.env.layout(), trainer.env.obs(), &live, &mut a);
-        original.act(trainer.env.layout(), trainer.env.obs(), &live, &mut b);
+        loaded.act(env.layout(), env.obs(), &live, &mut a);
+        original.act(env.layout(), env.obs(), &live, &mut b);
         assert_eq!(a, b);
-        trainer.env.step(&a);
+        env.step(&a);
     }
     assert!(a.iter().any(|&x| x != 0.0));
 }
@@ -134,7 +136,7 @@ fn a_saved_expert_loads_back_to_the_same_actions() {
 #[test]
 fn a_resumed_run_makes_the_same_next_update() {
     let cfg = tiny_config();
-    let mut run = Trainer::new(&cfg);
+    let mut run = Trainer::new(&cfg).unwrap();
     let mut stats = run.iteration();
     stats = {
         let s = run.iteration();
@@ -149,7 +151,7 @@ fn a_resumed_run_makes_the_same_next_update() {
     assert_eq!(resumed.iteration, run.iteration);
     assert_eq!(resumed.ppo.learning_rate, run.ppo.learning_rate);
     assert_eq!(resumed.normalizer, run.normalizer);
-    assert_eq!(resumed.exploration, run.exploration);
+    assert_eq!(resumed.env.exploration(), run.env.exploration());
 
     // The same rollout and minibatch order give bit-identical updates: weights, Adam's moments
     // and the schedule all came back.

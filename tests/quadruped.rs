@@ -385,7 +385,7 @@ fn observations_hold_the_30_d_proprioception_of_a_standing_body() {
     let mut e = QuadrupedEnv::new(&cfg, grid, Bodies::Named(go2.clone()), true).unwrap();
     let l = e.layout().clone();
     assert_eq!(l.proprio.len(), 30);
-    assert_eq!(l.len, 30 + 4 + 12 + 12 + 17 * 11 + 128);
+    assert_eq!(l.len, 30 + 3 + 4 + 12 + 12 + 17 * 11 + 128);
     e.step(&[0.0; 2 * JOINTS]);
     let row = &e.obs()[..l.len];
     let p = &row[l.proprio.clone()];

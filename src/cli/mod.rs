@@ -8,6 +8,7 @@ mod distill;
 mod eval;
 mod preview;
 mod robots;
+mod track;
 mod train;
 
 use clap::{Parser, Subcommand};
@@ -40,6 +41,9 @@ enum Command {
     Eval(eval::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
+    /// Measure how closely a quadruped locomotion policy follows forward velocity commands on
+    /// flat and rough ground: speed error and falls per named robot.
+    Track(track::Args),
     /// Redraw a run's learning curve from its metrics.csv.
     Curve(curve::Args),
     /// Measure throughput: env-steps per second of the simulator (wheeled or quadruped),
@@ -64,6 +68,7 @@ pub fn main() -> ExitCode {
         Command::Bench(b) => bench::run(b),
         Command::Robots => robots::run(),
         Command::Curve(args) => curve::run(args),
+        Command::Track(args) => track::run(args),
         Command::Eval(args) => eval::run(args),
         Command::TrainExpert(args) => train::run(args),
         Command::Distill(args) => distill::run(args),

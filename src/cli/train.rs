@@ -1,10 +1,10 @@
-//! `xnav train-expert --config configs/wheel.toml [--out runs/NAME] [--iterations N]
-//! [--num-envs N] [--seed S] [--resume CKPT|latest]`
+//! `xnav train-expert --config configs/wheel.toml|configs/quad_loco_small.toml [--out runs/NAME]
+//! [--iterations N] [--num-envs N] [--seed S] [--resume CKPT|latest]`
 
 use super::{config_or, ConfigArg};
 use std::path::PathBuf;
-use xnav::config::WheelConfig;
-use xnav::rl::{train, RunOptions};
+use xnav::config::{load, task_of, LocoConfig, TaskKind, WheelConfig};
+use xnav::rl::{train, RunOptions, TrainTask};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -28,18 +28,24 @@ pub struct Args {
     resume: Option<PathBuf>,
 }
 
+/// Trains the expert the configuration names: wheeled navigation (no `expert` key) or
+/// `expert = "locomotion"`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut cfg = config_or(args.config.config.as_deref(), WheelConfig::shipped)?;
-    if let Some(n) = args.num_envs {
-        cfg.env.num_envs = n as usize;
+    let path = args.config.config.as_deref();
+    match path.map(task_of).transpose()?.flatten() {
+        None => run_task(config_or(path, WheelConfig::shipped)?, args),
+        Some(TaskKind::Locomotion) => {
+            let p = path.expect("an expert key comes from a file");
+            run_task(load::<LocoConfig>(p)?, args)
+        }
     }
-    if let Some(s) = args.seed {
-        cfg.env.seed = s;
-        cfg.train.seed = s;
-    }
+}
+
+fn run_task<C: TrainTask>(mut cfg: C, args: Args) -> anyhow::Result<()> {
+    cfg.override_run(args.num_envs.map(|n| n as usize), args.seed);
     let opts = RunOptions {
         out: args.out.clone(),
-        iterations: args.iterations.map_or(cfg.train.iterations, |n| n as usize),
+        iterations: args.iterations.map_or(cfg.run().iterations, |n| n as usize),
         resume: args.resume,
         progress: true,
     };

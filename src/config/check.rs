@@ -6,11 +6,27 @@ use std::fmt::Debug;
 #[derive(Default)]
 pub struct Check {
     first: Option<String>,
+    /// Prepended to every key: the table that a nested configuration sits in.
+    prefix: String,
 }
 
 impl Check {
     fn fail(&mut self, message: String) {
+        let message = format!("{}{message}", self.prefix);
         self.first.get_or_insert(message);
+    }
+
+    /// Checks a configuration nested in table `table` (`sim` for `[sim.env]`), its keys named
+    /// from the file's top.
+    pub fn nested(&mut self, table: &str, f: impl FnOnce(&mut Check)) {
+        let mut inner = Check {
+            first: None,
+            prefix: format!("{}{table}.", self.prefix),
+        };
+        f(&mut inner);
+        if let Some(m) = inner.first {
+            self.first.get_or_insert(m);
+        }
     }
 
     /// `value` must lie in `[lo, hi]`.

@@ -5,6 +5,7 @@
 mod check;
 mod distill;
 mod dwa;
+mod locomotion;
 mod quadruped;
 mod robot;
 mod train;
@@ -13,6 +14,7 @@ mod wheel;
 pub use check::Check;
 pub use distill::*;
 pub use dwa::DwaConfig;
+pub use locomotion::*;
 pub use quadruped::*;
 pub use robot::*;
 pub use train::*;

@@ -5,17 +5,20 @@
 
 mod quadruped;
 mod slot;
+mod train;
 
 use crate::config::WheelConfig;
 use crate::embodiment::WheeledBody;
+pub use crate::obs::QuadLayout;
 use crate::obs::SensorLayout;
 use crate::sensors::{CameraSpec, HeightScan, StripCache};
 use crate::task::{Episode, Outcome};
 use crate::terrain::{Subfield, TerrainGrid};
-pub use quadruped::{Bodies, QuadLayout, QuadStepInfo, QuadrupedEnv};
+pub use quadruped::{Bodies, QuadStepInfo, QuadrupedEnv};
 use rayon::prelude::*;
 use slot::{Context, Slot};
 use std::sync::Arc;
+pub use train::{TrainEnv, Transition};
 
 /// Where the 128 unified rays come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,20 +4,26 @@
 //! Per episode an env draws a body (or keeps its named one), a subfield at its level, the
 //! domain randomisation (friction, added base mass, PD gain factor, action delay, push period)
 //! and a gait frequency. A blown-up world (non-finite state, runaway velocity, a base through
-//! the ground) ends only its own episode; the count is kept.
+//! the ground) ends only its own episode; the count is kept. A body falls when its base or a
+//! knee touches the ground or its base tilts past 60°; that ends its episode too.
+//!
+//! Training envs (`QuadrupedEnv::training`) also run the locomotion task (`task::locomotion`):
+//! a velocity command resampled every `command.resample_s`, the reward of each step, and the
+//! terrain curriculum at each episode's end; they are the `TrainEnv` that PPO drives.
 
-use crate::config::{QuadrupedConfig, QuadrupedRanges};
-use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS};
+use super::{TrainEnv, Transition};
+use crate::config::{LocoConfig, QuadrupedConfig, QuadrupedRanges};
+use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS, LEGS};
 use crate::error::{Error, Result};
-use crate::obs::RAYS;
+use crate::obs::QuadLayout;
 use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
-use crate::terrain::HardGrid;
+use crate::task::locomotion::{next_level, reward, sample_command, LocoState};
+use crate::terrain::{HardGrid, Raster};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{Collider, Pose, Rotation, Vector};
 use rayon::prelude::*;
-use std::ops::Range;
 use std::sync::Arc;
 
 /// The largest action delay a configuration may ask for, in control steps.
@@ -26,52 +32,8 @@ const MAX_DELAY: usize = 10;
 const TROT: [f32; 4] = [0.0, 0.5, 0.5, 0.0];
 /// A base tilted further than this from upright (cos of 60°) has fallen.
 const FALLEN_UP_Z: f32 = 0.5;
-
-/// Where each part of a quadruped observation row sits.
-#[derive(Clone, Debug, PartialEq)]
-pub struct QuadLayout {
-    /// The 30-D proprioception.
-    pub proprio: Range<usize>,
-    /// sin 2π(φ + offset) per foot: the gait clock t_gait.
-    pub gait: Range<usize>,
-    /// `QuadrupedBody::features` with the episode's mass and gains: the privileged body
-    /// parameters.
-    pub body: Range<usize>,
-    /// The last action.
-    pub action: Range<usize>,
-    /// Base height over each scan point, less the standing height, m.
-    pub height_scan: Range<usize>,
-    /// The 128 unified rays from the front camera, level, along the base's heading (zeros
-    /// when rays are off).
-    pub rays: Range<usize>,
-    pub len: usize,
-}
-
-impl QuadLayout {
-    pub fn new(scan_points: usize) -> Self {
-        let mut at = 0;
-        let mut take = |n: usize| {
-            let r = at..at + n;
-            at += n;
-            r
-        };
-        let proprio = take(30);
-        let gait = take(4);
-        let body = take(12);
-        let action = take(JOINTS);
-        let height_scan = take(scan_points);
-        let rays = take(RAYS);
-        QuadLayout {
-            proprio,
-            gait,
-            body,
-            action,
-            height_scan,
-            rays,
-            len: at,
-        }
-    }
-}
+/// A foot whose sphere is within this of the ground under it is in contact, m.
+const CONTACT_SLACK: f32 = 0.01;
 
 /// The bodies the envs draw.
 #[derive(Clone, Debug)]
@@ -90,6 +52,14 @@ pub struct QuadStepInfo {
     pub reset: bool,
     pub fell: bool,
     pub blew_up: bool,
+    /// Training: the step's reward, and at an episode's end the mean of its linear tracking
+    /// kernel.
+    pub reward: f32,
+    pub tracking: f32,
+    /// The episode ended by its time limit or by walking off its subfield.
+    pub time_out: bool,
+    /// The level of the subfield the step was taken on.
+    pub level: usize,
 }
 
 /// What every env reads and none writes.
@@ -102,6 +72,8 @@ struct Context {
     bodies: Bodies,
     rays: bool,
     noise: QuadNoise,
+    /// Training: the locomotion task's commands, reward and curriculum.
+    task: Option<LocoConfig>,
 }
 
 struct Slot {
@@ -121,6 +93,17 @@ struct Slot {
     /// Joint targets of the last `MAX_DELAY + 1` steps, newest first.
     targets: [[f32; JOINTS]; MAX_DELAY + 1],
     action: [f32; JOINTS],
+    /// The velocity command (v_x, v_y, ω_z), base frame.
+    command: [f32; 3],
+    /// Where the episode began (x, y), and the distance its commands asked for so far, m.
+    start: (f32, f32),
+    commanded: f32,
+    /// Per foot: time in the air, s, and contact in the last step.
+    air_time: [f32; LEGS],
+    contact: [bool; LEGS],
+    qd_last: [f32; JOINTS],
+    /// Sum of the linear tracking kernel over the episode's steps.
+    tracking_sum: f32,
 }
 
 /// N quadruped envs.
@@ -130,6 +113,9 @@ pub struct QuadrupedEnv {
     obs: Vec<f32>,
     infos: Vec<QuadStepInfo>,
     blowups: usize,
+    /// Training: the clipped actions and the transitions PPO reads.
+    clipped: Vec<f32>,
+    transitions: Vec<Transition>,
 }
 
 impl QuadrupedEnv {
@@ -140,6 +126,36 @@ impl QuadrupedEnv {
         grid: Arc<HardGrid>,
         bodies: Bodies,
         rays: bool,
+    ) -> Result<Self> {
+        Self::build(cfg, grid, bodies, rays, None)
+    }
+
+    /// Locomotion training envs: random bodies of the size class on the configured hard
+    /// terrains, the first episodes starting part-way through their time (as legged_gym
+    /// randomises `episode_length_buf`) so that the envs do not all reset together.
+    pub fn training(cfg: &LocoConfig) -> Result<Self> {
+        let sim = &cfg.sim;
+        let grid = Arc::new(HardGrid::generate(&sim.terrain, &sim.hard_terrain));
+        let bodies = Bodies::Sampled(sim.ranges().clone(), sim.bodies.layouts.clone());
+        let mut env = Self::build(sim, grid, bodies, false, Some(cfg.clone()))?;
+        let ctx = &env.ctx;
+        let half = (ctx.cfg.episode_steps() / 2).max(1) as u32;
+        env.slots
+            .par_iter_mut()
+            .zip(env.obs.par_chunks_mut(ctx.layout.len))
+            .for_each(|(slot, row)| {
+                slot.steps = slot.rng.random_range(0..half);
+                slot.observe(ctx, row);
+            });
+        Ok(env)
+    }
+
+    fn build(
+        cfg: &QuadrupedConfig,
+        grid: Arc<HardGrid>,
+        bodies: Bodies,
+        rays: bool,
+        task: Option<LocoConfig>,
     ) -> Result<Self> {
         if let Bodies::Sampled(ranges, layouts) = &bodies {
             // A class whose ranges never stand is a configuration error, found before any env.
@@ -157,7 +173,7 @@ impl QuadrupedEnv {
             cfg: cfg.clone(),
             ground: grid.fields.iter().map(ground_colliders).collect(),
             grid,
-            layout: QuadLayout::new(scan.len()),
+            layout: QuadLayout::new(scan.len(), rays),
             scan,
             bodies,
             rays,
@@ -167,6 +183,7 @@ impl QuadrupedEnv {
                 joint_pos: s.joint_pos_noise,
                 joint_vel: s.joint_vel_noise,
             },
+            task,
         };
         let n = cfg.env.num_envs;
         let levels = (cfg.terrain.initial_level_max + 1).min(ctx.grid.rows);
@@ -177,6 +194,14 @@ impl QuadrupedEnv {
         let mut env = QuadrupedEnv {
             obs: vec![0.0; n * ctx.layout.len],
             infos: vec![QuadStepInfo::default(); n],
+            clipped: vec![0.0; n * JOINTS],
+            transitions: slots
+                .iter()
+                .map(|s| Transition {
+                    level: s.level,
+                    ..Transition::default()
+                })
+                .collect(),
             ctx,
             slots,
             blowups: 0,
@@ -208,6 +233,27 @@ impl QuadrupedEnv {
                 slot.observe(ctx, row);
             });
         self.blowups += self.infos.iter().filter(|i| i.blew_up).count();
+        if self.ctx.task.is_some() {
+            for (t, i) in self.transitions.iter_mut().zip(&self.infos) {
+                *t = Transition {
+                    reward: i.reward,
+                    done: i.reset,
+                    time_out: i.time_out,
+                    success: !(i.fell || i.blew_up),
+                    share: i.tracking,
+                    level: i.level,
+                };
+            }
+        }
+    }
+
+    /// Sets env `i`'s velocity command (v_x, v_y, ω_z) in its base frame, m/s and rad/s, and
+    /// rewrites its observation row with it; a training env replaces it at its next resample.
+    pub fn set_command(&mut self, i: usize, command: [f32; 3]) {
+        let n = self.ctx.layout.len;
+        self.slots[i].command = command;
+        let at = self.ctx.layout.command.start;
+        self.obs[i * n + at..i * n + at + 3].copy_from_slice(&command);
     }
 
     /// Adds `dv` to env `i`'s base velocity now (a push; a large one blows the world up).
@@ -277,6 +323,13 @@ impl Slot {
             delay: 0,
             targets: [[0.0; JOINTS]; MAX_DELAY + 1],
             action: [0.0; JOINTS],
+            command: [0.0; 3],
+            start: (0.0, 0.0),
+            commanded: 0.0,
+            air_time: [0.0; LEGS],
+            contact: [true; LEGS],
+            qd_last: [0.0; JOINTS],
+            tracking_sum: 0.0,
         };
         slot.begin(ctx);
         slot
@@ -336,6 +389,16 @@ impl Slot {
         self.delay = self.rng.random_range(lo..=hi.min(MAX_DELAY));
         self.targets = [self.body.default_pose; MAX_DELAY + 1];
         self.action = [0.0; JOINTS];
+        let p = self.sim.base_pose().translation;
+        self.start = (p.x, p.y);
+        self.commanded = 0.0;
+        self.air_time = [0.0; LEGS];
+        self.contact = [true; LEGS];
+        self.qd_last = [0.0; JOINTS];
+        self.tracking_sum = 0.0;
+        if let Some(task) = &ctx.task {
+            self.command = sample_command(&task.command, &mut self.rng);
+        }
     }
 
     /// A new episode with a fresh draw, on this env's level.
@@ -351,6 +414,7 @@ impl Slot {
     fn step(&mut self, ctx: &Context, action: &[f32]) -> QuadStepInfo {
         let dt = ctx.cfg.env.control_dt;
         let b = &self.body;
+        let action_last = self.action;
         self.action.copy_from_slice(action);
         let mut target = [0.0; JOINTS];
         for (j, t) in target.iter_mut().enumerate() {
@@ -374,24 +438,132 @@ impl Slot {
         self.phase = (self.phase + self.frequency * dt).fract();
 
         let field = &ctx.grid.fields[self.field];
+        let raster = &field.raster;
         let p = self.sim.base_pose().translation;
-        let ground = field.raster.height_at(p.x, p.y);
-        let blew_up = self.sim.blown_up(ground);
+        let blew_up = self.sim.blown_up(raster.height_at(p.x, p.y));
         let up = (self.sim.base_pose().rotation * Vector::Z).z;
-        let fell = !blew_up && up < FALLEN_UP_Z;
+        let knees = (0..LEGS)
+            .filter(|&leg| {
+                let k = self.sim.knee_position(leg);
+                k.z - raster.height_at(k.x, k.y) < self.body.foot_radius
+            })
+            .count();
+        let fell = !blew_up && (up < FALLEN_UP_Z || knees > 0 || self.base_touches(raster));
         let margin = 0.5;
-        let off = !(margin..field.raster.size() - margin).contains(&p.x)
-            || !(margin..field.raster.size() - margin).contains(&p.y);
+        let off = !(margin..raster.size() - margin).contains(&p.x)
+            || !(margin..raster.size() - margin).contains(&p.y);
         let timeout = self.steps as usize >= ctx.cfg.episode_steps();
-        let reset = blew_up || fell || off || timeout;
-        if reset {
-            self.reset(ctx);
-        }
-        QuadStepInfo {
-            reset,
+        let mut info = QuadStepInfo {
+            reset: blew_up || fell || off || timeout,
             fell,
             blew_up,
+            time_out: !(blew_up || fell) && (off || timeout),
+            level: self.level,
+            ..QuadStepInfo::default()
+        };
+        if let Some(task) = &ctx.task {
+            if !blew_up {
+                let (r, lin) = self.reward(ctx, task, raster, action_last, knees);
+                info.reward = r;
+                self.tracking_sum += lin;
+            }
+            if info.reset {
+                info.tracking = self.tracking_sum / self.steps.max(1) as f32;
+                let walked = (p.x - self.start.0).hypot(p.y - self.start.1);
+                let half = 0.5 * raster.size();
+                let rows = ctx.grid.rows;
+                self.level = next_level(
+                    &task.curriculum,
+                    (self.level, rows),
+                    walked,
+                    self.commanded,
+                    half,
+                    &mut self.rng,
+                );
+            } else {
+                let every = (task.command.resample_s / dt).round().max(1.0) as u32;
+                if self.steps.is_multiple_of(every) {
+                    self.command = sample_command(&task.command, &mut self.rng);
+                }
+            }
         }
+        if info.reset {
+            self.reset(ctx);
+        }
+        info
+    }
+
+    /// Whether a corner of the base's box is at or below the ground under it.
+    fn base_touches(&self, raster: &Raster) -> bool {
+        self.sim
+            .base_corners()
+            .iter()
+            .any(|c| c.z <= raster.height_at(c.x, c.y))
+    }
+
+    /// The locomotion reward of the step just taken, and its linear tracking kernel; updates
+    /// the feet's air times and contacts (legged_gym's `_reward_feet_air_time` bookkeeping).
+    fn reward(
+        &mut self,
+        ctx: &Context,
+        task: &LocoConfig,
+        raster: &Raster,
+        action_last: [f32; JOINTS],
+        knees: usize,
+    ) -> (f32, f32) {
+        let dt = ctx.cfg.env.control_dt;
+        let b = &self.body;
+        let pose = self.sim.base_pose();
+        let inv = pose.rotation.inverse();
+        let (v, w) = self.sim.base_velocity();
+        let js = self.sim.joint_state();
+        let contact: [bool; LEGS] = std::array::from_fn(|leg| {
+            let f = self.sim.foot_position(leg);
+            f.z - raster.height_at(f.x, f.y) < b.foot_radius + CONTACT_SLACK
+        });
+        let mut first_contact = [false; LEGS];
+        let air_time = self.air_time;
+        for leg in 0..LEGS {
+            let filtered = contact[leg] || self.contact[leg];
+            first_contact[leg] = self.air_time[leg] > 0.0 && filtered;
+            self.air_time[leg] = if filtered {
+                0.0
+            } else {
+                self.air_time[leg] + dt
+            };
+        }
+        self.contact = contact;
+        let t = pose.translation;
+        let state = LocoState {
+            command: self.command,
+            lin_vel: (inv * v).to_array(),
+            ang_vel: (inv * w).to_array(),
+            gravity: (inv * Vector::new(0.0, 0.0, -1.0)).to_array(),
+            base_height: t.z - raster.height_at(t.x, t.y),
+            height_target: b.standing_height(),
+            torques: *self.sim.torques(),
+            q: js.q,
+            qd: js.qd,
+            qd_last: self.qd_last,
+            limits: b.limits,
+            action: self.action,
+            action_last,
+            knee_contacts: knees,
+            contact,
+            first_contact,
+            air_time: air_time.map(|a| a + dt),
+            stance: std::array::from_fn(|leg| self.clock(leg) <= 0.0),
+            swing_s: 0.5 / self.frequency,
+            dt,
+        };
+        self.qd_last = js.qd;
+        self.commanded += self.command[0].hypot(self.command[1]) * dt;
+        reward(&task.reward, task.command.zero_below, &state)
+    }
+
+    /// Foot `leg`'s gait clock, sin 2π(φ + offset): swing while positive, stance while not.
+    fn clock(&self, leg: usize) -> f32 {
+        (std::f32::consts::TAU * (self.phase + TROT[leg])).sin()
     }
 
     fn observe(&mut self, ctx: &Context, row: &mut [f32]) {
@@ -415,8 +587,9 @@ impl Slot {
             &mut self.rng,
             &mut row[l.proprio.clone()],
         );
+        row[l.command.clone()].copy_from_slice(&self.command);
         for (k, o) in row[l.gait.clone()].iter_mut().enumerate() {
-            *o = (std::f32::consts::TAU * (self.phase + TROT[k])).sin();
+            *o = self.clock(k);
         }
         row[l.body.clone()].copy_from_slice(&self.features);
         row[l.action.clone()].copy_from_slice(&self.action);
@@ -433,12 +606,47 @@ impl Slot {
             let over = t.z - *h - standing;
             *h = (over + jitter(&mut self.rng, noise)).clamp(-1.0, 1.0);
         }
-        let rays = &mut row[l.rays.clone()];
         if ctx.rays {
             let eye = pose * b.camera;
-            fast_rays(&field.raster, (eye.x, eye.y, yaw), rays);
-        } else {
-            rays.fill(0.0);
+            fast_rays(&field.raster, (eye.x, eye.y, yaw), &mut row[l.rays.clone()]);
         }
+    }
+}
+
+impl TrainEnv for QuadrupedEnv {
+    fn num_envs(&self) -> usize {
+        self.slots.len()
+    }
+
+    fn observe(&self, rows: &mut [f32]) {
+        rows.copy_from_slice(&self.obs);
+    }
+
+    /// Clips the actions to ± `command.action_clip` and steps.
+    fn step(&mut self, actions: &[f32]) {
+        let clip = self
+            .ctx
+            .task
+            .as_ref()
+            .map_or(1.0, |t| t.command.action_clip);
+        let mut clipped = std::mem::take(&mut self.clipped);
+        for (c, a) in clipped.iter_mut().zip(actions) {
+            *c = a.clamp(-clip, clip);
+        }
+        QuadrupedEnv::step(self, &clipped);
+        self.clipped = clipped;
+    }
+
+    fn transitions(&self) -> &[Transition] {
+        &self.transitions
+    }
+
+    fn place_on_level(&mut self, i: usize, level: usize) {
+        let ctx = &self.ctx;
+        let n = ctx.layout.len;
+        let slot = &mut self.slots[i];
+        slot.level = level.min(ctx.grid.rows - 1);
+        slot.reset(ctx);
+        slot.observe(ctx, &mut self.obs[i * n..(i + 1) * n]);
     }
 }

@@ -10,6 +10,7 @@ mod plot;
 mod protocol;
 mod report;
 pub mod run;
+pub mod tracking;
 
 pub use failure::TrialClass;
 pub use geodesic::FreeMap;
@@ -18,6 +19,7 @@ pub use oracle::Oracle;
 pub use plot::PathPlot;
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
 pub use report::{level_table, table, Summary};
+pub use tracking::{size_class, track, Tracking, TrackingSpec};
 
 use crate::config::WheelConfig;
 use crate::env::RaySource;

@@ -5,8 +5,12 @@
 //! x axis, so ray 0 looks right), each the horizontal distance to the nearest obstacle clamped
 //! to 0.2–8 m.
 
+mod quadruped;
+mod spec;
 mod unified;
 
+pub use quadruped::{QuadLayout, COMMAND};
+pub use spec::ExpertSpec;
 pub use unified::{UnifiedLayout, UNIFIED_ACTION, UNIFIED_PROPRIO};
 
 use crate::embodiment::WheeledBody;

@@ -57,6 +57,8 @@ pub struct QuadrupedSim {
     kd: f32,
     mode: SubstepMode,
     substeps: usize,
+    /// The PD torques of the last control step, as its first substep applied them.
+    torques: [f32; JOINTS],
 }
 
 impl QuadrupedSim {
@@ -161,6 +163,7 @@ impl QuadrupedSim {
             kd,
             mode: env.substep_mode,
             substeps: env.physics_substeps,
+            torques: [0.0; JOINTS],
         };
         sim.set_joint_damping();
         sim.set_pose(pose, q);
@@ -225,20 +228,24 @@ impl QuadrupedSim {
     pub fn step(&mut self, a: &[f32; JOINTS]) {
         let state = self.joint_state();
         let (kp, kd, b) = (self.kp, self.kd, &self.body);
+        let mut torques = [0.0; JOINTS];
         let caps: [f32; JOINTS] = std::array::from_fn(|j| {
             let (q, qd) = (state.q[j], state.qd[j]);
             let tau = kp * (a[j] - q) - kd * qd;
             let limit = b.torque_limit[j];
             // Rapier reads a motor with zero stiffness and damping as a rigid lock; with no
             // gains there is no motor, so its force is capped at zero.
-            if kp <= 0.0 && kd <= 0.0 {
+            let cap = if kp <= 0.0 && kd <= 0.0 {
                 0.0
             } else if tau * qd > 0.0 {
                 limit * (1.0 - qd.abs() / b.velocity_limit[j]).clamp(0.0, 1.0)
             } else {
                 limit
-            }
+            };
+            torques[j] = tau.clamp(-cap, cap);
+            cap
         });
+        self.torques = torques;
         let mb = self.multibody_mut();
         for (j, (&target, &cap)) in a.iter().zip(&caps).enumerate() {
             let link = mb.link_mut(j + 1).expect("12 links");
@@ -308,6 +315,26 @@ impl QuadrupedSim {
     /// the first step syncs the colliders).
     pub fn foot_position(&self, leg: usize) -> Vector {
         *self.world.bodies[self.calves[leg]].position() * self.body.legs[leg].foot
+    }
+
+    /// Knee `leg`'s joint (the thigh's far end) in the world.
+    pub fn knee_position(&self, leg: usize) -> Vector {
+        self.world.bodies[self.calves[leg]].position().translation
+    }
+
+    /// The corners of the base's collision box in the world.
+    pub fn base_corners(&self) -> [Vector; 8] {
+        let (pose, b) = (self.base_pose(), &self.body);
+        std::array::from_fn(|k| {
+            let sign = |bit: usize| if k >> bit & 1 == 1 { 0.5 } else { -0.5 };
+            let corner = Vector::new(sign(0), sign(1), sign(2)) * b.base_size;
+            pose * (b.base_center + corner)
+        })
+    }
+
+    /// The PD torques of the last control step (at its first substep), N·m.
+    pub fn torques(&self) -> &[f32; JOINTS] {
+        &self.torques
     }
 
     /// The body this world moves.

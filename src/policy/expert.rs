@@ -6,13 +6,10 @@ use crate::config::{NetConfig, WheelConfig};
 use crate::embodiment::WheeledBody;
 use crate::error::Result;
 use crate::nn::{device, matrix, values, ActorCritic, Normalizer};
-use crate::obs::{ExpertLayout, SensorLayout, WHEELED_ACTION};
+use crate::obs::{ExpertSpec, SensorLayout, WHEELED_ACTION};
 use crate::run::checkpoint::{check_meta, load_meta, load_weights, parse_meta};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// The format tag of an expert checkpoint's metadata.
-pub const FORMAT: &str = "xnav-wheeled-expert/1";
 
 /// The name of the shipped wheeled expert, compiled into the binary from
 /// `assets/policies/wheel_expert.*` so that `--policy wheel-expert` works from anywhere.
@@ -20,13 +17,15 @@ pub const SHIPPED: &str = "wheel-expert";
 const SHIPPED_WEIGHTS: &[u8] = include_bytes!("../../assets/policies/wheel_expert.safetensors");
 const SHIPPED_META: &str = include_str!("../../assets/policies/wheel_expert.json");
 
-/// What sits beside an expert's weights (`NAME.json` beside `NAME.safetensors`).
+/// What sits beside an expert's weights (`NAME.json` beside `NAME.safetensors`), for an
+/// expert of any task (`C`: its training configuration).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct ExpertMeta {
+#[serde(bound = "C: ExpertSpec")]
+pub struct ExpertMeta<C: ExpertSpec = WheelConfig> {
     pub format: String,
     /// The configuration it was trained with.
-    pub config: WheelConfig,
-    pub layout: ExpertLayout,
+    pub config: C,
+    pub layout: C::Layout,
     pub normalizer: Normalizer,
     /// PPO iterations behind these weights.
     pub iteration: usize,
@@ -35,24 +34,40 @@ pub struct ExpertMeta {
     pub metrics: serde_json::Value,
 }
 
-impl ExpertMeta {
+impl<C: ExpertSpec> ExpertMeta<C> {
     /// Checks the metadata read from `path`: its format, its configuration, that its layout
     /// is the one its configuration gives, and its normaliser's size.
     pub fn check(&self, path: &Path) -> Result<()> {
-        let expected = ExpertLayout::of(&self.config);
+        let expected = self.config.layout();
         let fault = if self.layout != expected {
             Some(format!(
-                "its observation layout ({} values, a height scan of {}) is not the one its configuration gives ({} values, {})",
-                self.layout.len,
-                self.layout.height_scan.len(),
-                expected.len,
-                expected.height_scan.len()
+                "its observation layout ({}) is not the one its configuration gives ({})",
+                C::describe(&self.layout),
+                C::describe(&expected)
             ))
         } else {
-            self.normalizer.fault(self.layout.len)
+            self.normalizer.fault(C::row_len(&self.layout))
         };
-        check_meta(path, (&self.format, FORMAT), &self.config, fault)
+        check_meta(path, (&self.format, C::FORMAT), &self.config, fault)
     }
+}
+
+/// The network of an expert of any task whose metadata `meta` was read from `meta_path`, after
+/// checking it: its weights from `bytes` (compiled in) or the file `path`.
+pub fn expert_network<C: ExpertSpec>(
+    meta: &ExpertMeta<C>,
+    path: &Path,
+    bytes: Option<&[u8]>,
+    meta_path: &Path,
+) -> Result<ActorCritic> {
+    meta.check(meta_path)?;
+    let model = ActorCritic::new(
+        C::row_len(&meta.layout),
+        C::ACTIONS,
+        meta.config.net(),
+        &device(),
+    );
+    load_weights(model, path, bytes)
 }
 
 /// A normalised action in [−1, 1]² as a command `(v, ω)` for limits `(max_v, max_ω)`: a
@@ -122,14 +137,7 @@ impl Expert {
         meta_path: &Path,
         name: String,
     ) -> Result<Self> {
-        meta.check(meta_path)?;
-        let model = ActorCritic::new(
-            meta.layout.len,
-            WHEELED_ACTION,
-            &meta.config.policy,
-            &device(),
-        );
-        let model = load_weights(model, path, bytes)?;
+        let model = expert_network(&meta, path, bytes, meta_path)?;
         Ok(Expert::new(model, meta, name))
     }
 

@@ -1,15 +1,18 @@
 //! The one `Policy` trait through which the evaluator drives a batch of envs, and its kinds:
-//! the classical DWA baseline, the PPO expert and Nav-ACT. (The evaluator's oracle, which reads
+//! the classical DWA baseline, the PPO expert and Nav-ACT; and the quadrupeds' locomotion
+//! policy, which turns a velocity command into joint targets. (The evaluator's oracle, which reads
 //! the simulator's `Truth`, lives in `eval` beside the planner it shares with SPL.)
 
 mod costmap;
 mod dwa;
 pub mod expert;
+mod locomotion;
 pub mod nav_act;
 mod temporal_ensemble;
 
 pub use dwa::Dwa;
 pub use expert::Expert;
+pub use locomotion::{shipped_path, LocoPolicy};
 pub use nav_act::NavActPolicy;
 pub use temporal_ensemble::TemporalEnsemble;
 

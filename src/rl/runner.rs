@@ -1,11 +1,10 @@
 //! `xnav train-expert`: PPO as a `run::Job` (progress bar, `metrics.csv`, checkpoints every
 //! `train.checkpoint_every` iterations, at the end and at Ctrl-C, the learning curve).
 
+use super::task::TrainTask;
 use super::trainer::{IterationStats, ResumeState, Trainer};
-use crate::config::WheelConfig;
 use crate::error::{Error, Result};
 use crate::nn::{train_device, ActorCritic};
-use crate::obs::WHEELED_ACTION;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
 use crate::run::{
@@ -13,7 +12,7 @@ use crate::run::{
 };
 use std::path::{Path, PathBuf};
 
-const COLUMNS: [&str; 19] = [
+const COLUMNS: [&str; 18] = [
     "iteration",
     "mean_return",
     "success",
@@ -27,8 +26,7 @@ const COLUMNS: [&str; 19] = [
     "bounds_loss",
     "kl",
     "learning_rate",
-    "std_v",
-    "std_w",
+    "action_std",
     "env_s",
     "learner_s",
     "env_steps",
@@ -64,8 +62,8 @@ pub struct RunOptions {
 pub type RunSummary = JobEnd<IterationStats>;
 
 /// Writes the checkpoint `stem.*` of the trainer's current state, trained by code at `commit`.
-pub fn save_checkpoint(
-    trainer: &Trainer,
+pub fn save_checkpoint<C: TrainTask>(
+    trainer: &Trainer<C>,
     stem: &Path,
     last: &IterationStats,
     wall_s: f64,
@@ -86,7 +84,7 @@ pub fn save_checkpoint(
     Ok(weights)
 }
 
-impl Job for Trainer {
+impl<C: TrainTask> Job for Trainer<C> {
     type Stats = IterationStats;
 
     fn done(&self) -> usize {
@@ -113,8 +111,7 @@ impl Job for Trainer {
             format!("{:.5}", u.bounds_loss),
             format!("{:.5}", u.kl),
             format!("{:.3e}", u.learning_rate),
-            format!("{:.4}", s.std_v),
-            format!("{:.4}", s.std_w),
+            format!("{:.4}", s.action_std),
             format!("{:.3}", s.env_s),
             format!("{:.3}", s.learner_s),
             s.env_steps.to_string(),
@@ -149,13 +146,13 @@ impl Job for Trainer {
 }
 
 /// A trainer continuing from the checkpoint `weights` (its `.safetensors`).
-pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, ResumeState)> {
+pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<C>, ResumeState)> {
     let (stem, state_path) = resumable(weights)?;
     let meta_path = stem.with_extension("json");
-    let meta: ExpertMeta = load_json(&meta_path)?;
+    let meta: ExpertMeta<C> = load_json(&meta_path)?;
     meta.check(&meta_path)?;
     let state: ResumeState = load_json(&state_path)?;
-    let mut trainer = Trainer::new(cfg);
+    let mut trainer = Trainer::new(cfg)?;
     if meta.layout != trainer.layout {
         return Err(Error::config(
             weights,
@@ -163,7 +160,7 @@ pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, Res
         ));
     }
     let dev = train_device();
-    let model = ActorCritic::new(trainer.layout.len, WHEELED_ACTION, &cfg.policy, &dev);
+    let model = ActorCritic::new(C::row_len(&trainer.layout), C::ACTIONS, cfg.net(), &dev);
     let optim = burn::optim::AdamConfig::new().init();
     let (model, optim) = load_state(model, optim, &stem)?;
     trainer.restore(model, optim, meta, &state);
@@ -171,20 +168,20 @@ pub fn resume_trainer(cfg: &WheelConfig, weights: &Path) -> Result<(Trainer, Res
 }
 
 /// Runs PPO on `cfg` into `opts.out`.
-pub fn train(cfg: &WheelConfig, opts: &RunOptions) -> Result<RunSummary> {
+pub fn train<C: TrainTask>(cfg: &C, opts: &RunOptions) -> Result<RunSummary> {
     let (mut trainer, resumed_wall_s) = match &opts.resume {
         Some(ckpt) => {
             let (t, s) = resume_trainer(cfg, &resume_path(ckpt, &opts.out)?)?;
             (t, Some(s.wall_s))
         }
-        None => (Trainer::new(cfg), None),
+        None => (Trainer::new(cfg)?, None),
     };
     let spec = JobSpec {
         out: &opts.out,
         columns: &COLUMNS,
         curve: &CURVE,
         iterations: opts.iterations,
-        checkpoint_every: cfg.train.checkpoint_every,
+        checkpoint_every: cfg.run().checkpoint_every,
         resumed_wall_s,
         progress: opts.progress,
     };

@@ -2,6 +2,7 @@
 //! the curriculum between levels.
 
 pub mod curriculum;
+pub mod locomotion;
 pub mod reward;
 
 use crate::config::TaskConfig;

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Runs the `xnav` binary with `args`: its exit status, stdout and stderr.
+#[allow(dead_code)] // used by the command-line tests, not by every test crate
 pub fn xnav(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_xnav"))
         .args(args)

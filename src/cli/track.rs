@@ -1,0 +1,118 @@
+//! `xnav track --robot go2,a1,anymal_b --ground flat,rough --episodes 200 [--policy CKPT]`
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use xnav::config::TerrainKind;
+use xnav::embodiment::named_quadruped;
+use xnav::eval::{size_class, track, Tracking, TrackingSpec};
+use xnav::policy::LocoPolicy;
+
+/// The grounds `track` walks on.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Ground {
+    /// Level ground.
+    Flat,
+    /// The rough heightfield, its easier half of levels.
+    Rough,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Named quadrupeds, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "go2,a1,anymal_b")]
+    robot: Vec<String>,
+    /// Grounds, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "flat,rough")]
+    ground: Vec<Ground>,
+    /// Episodes per robot and ground, run in parallel.
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    episodes: u32,
+    /// The range of forward commands, m/s: MIN,MAX.
+    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.3, 1.0])]
+    speed: Vec<f32>,
+    /// Seconds to reach the command, then seconds measured.
+    #[arg(long, default_value_t = 1.0)]
+    settle: f32,
+    #[arg(long, default_value_t = 5.0)]
+    measure: f32,
+    /// A locomotion checkpoint (default: the shipped policy of each robot's size class).
+    #[arg(long, value_name = "CKPT")]
+    policy: Option<PathBuf>,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Also write the rows as JSON.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let [lo, hi] = [args.speed[0], args.speed[1]];
+    if !(lo > 0.0 && lo <= hi && hi <= 5.0) {
+        return Err(xnav::Error::Flag {
+            flag: format!("--speed {lo},{hi}"),
+            message: "expected 0 < MIN <= MAX <= 5 m/s".into(),
+        }
+        .into());
+    }
+    for (key, v) in [("--settle", args.settle), ("--measure", args.measure)] {
+        if !(0.0..=60.0).contains(&v) || (key == "--measure" && v < 0.1) {
+            return Err(xnav::Error::Flag {
+                flag: format!("{key} {v}"),
+                message: "expected 0..=60 s (--measure at least 0.1)".into(),
+            }
+            .into());
+        }
+    }
+    let mut rows: Vec<Tracking> = Vec::new();
+    println!(
+        "{:<10} {:<6} {:>8} {:>12} {:>14} {:>11} {:>6} {:>9}",
+        "robot",
+        "ground",
+        "episodes",
+        "speed m/s",
+        "speed error %",
+        "|err| m/s",
+        "falls",
+        "fall rate"
+    );
+    for name in &args.robot {
+        let robot = named_quadruped(name)?;
+        let class = size_class(&robot.body);
+        let mut policy = match &args.policy {
+            Some(p) => LocoPolicy::load(p)?,
+            None => LocoPolicy::shipped(class)?,
+        };
+        let body = Arc::new(robot.body);
+        for &g in &args.ground {
+            let spec = TrackingSpec {
+                ground: match g {
+                    Ground::Flat => TerrainKind::Flat,
+                    Ground::Rough => TerrainKind::Rough,
+                },
+                episodes: args.episodes as usize,
+                speeds: [lo, hi],
+                settle_s: args.settle,
+                measure_s: args.measure,
+                seed: args.seed,
+            };
+            let t = track(&mut policy, name, body.clone(), &spec)?;
+            println!(
+                "{:<10} {:<6} {:>8} {:>12} {:>14.1} {:>11.3} {:>6} {:>8.1}%",
+                t.robot,
+                t.ground,
+                t.episodes,
+                format!("{lo:.1}–{hi:.1}"),
+                100.0 * t.mean_speed_error,
+                t.mean_abs_error,
+                t.falls,
+                100.0 * t.fall_rate
+            );
+            rows.push(t);
+        }
+    }
+    if let Some(path) = &args.json {
+        xnav::run::checkpoint::save_json(&rows, path)?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,145 @@
+//! `configs/quad_loco_{small,large}.toml`: velocity-tracking locomotion for one quadruped size
+//! class (legged_gym's `LeggedRobotCfg`), trained by `xnav train-expert`. The shipped files cite
+//! the source of every value.
+
+use super::{Check, NetConfig, PpoConfig, QuadrupedConfig, TrainConfig, Validate};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The expert a training file trains (its top-level `expert` key).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskKind {
+    Locomotion,
+}
+
+/// The expert a training file names in its top-level `expert` key; none (the wheeled
+/// navigation of `configs/wheel.toml`) where it has no such key.
+pub fn task_of(path: &Path) -> Result<Option<TaskKind>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::config(path, format!("cannot read the file: {e}")))?;
+    let table: toml::Table = match toml::from_str(&text) {
+        Ok(t) => t,
+        // The full parse that follows names the line.
+        Err(_) => return Ok(None),
+    };
+    match table.get("expert") {
+        None => Ok(None),
+        Some(toml::Value::String(s)) if s == "locomotion" => Ok(Some(TaskKind::Locomotion)),
+        Some(v) => Err(Error::config(
+            path,
+            format!("expert = {v} is not an expert: allowed \"locomotion\" (or no key, for wheeled navigation)"),
+        )),
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocoConfig {
+    pub expert: TaskKind,
+    /// The quadruped simulation: bodies, terrain, sensors, domain randomisation.
+    pub sim: QuadrupedConfig,
+    pub command: CommandConfig,
+    pub reward: LocoRewardConfig,
+    pub curriculum: LocoCurriculumConfig,
+    pub policy: NetConfig,
+    pub ppo: PpoConfig,
+    pub train: TrainConfig,
+}
+
+/// The velocity commands (legged_gym `commands`), base frame.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandConfig {
+    pub lin_vel_x: [f32; 2],
+    pub lin_vel_y: [f32; 2],
+    pub ang_vel_z: [f32; 2],
+    /// A new command every this many seconds.
+    pub resample_s: f32,
+    /// A planar command slower than this is zero: the body stands.
+    pub zero_below: f32,
+    /// The policy's actions are clipped to ± this before `default + scale × action`.
+    pub action_clip: f32,
+}
+
+/// Weights of the reward terms (`task::locomotion`), each multiplied by the control step.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocoRewardConfig {
+    pub tracking_sigma: f32,
+    pub tracking_lin_vel: f32,
+    pub tracking_ang_vel: f32,
+    pub lin_vel_z: f32,
+    pub ang_vel_xy: f32,
+    pub orientation: f32,
+    pub base_height: f32,
+    pub torques: f32,
+    pub dof_acc: f32,
+    pub action_rate: f32,
+    pub collision: f32,
+    pub feet_air_time: f32,
+    pub dof_pos_limits: f32,
+    pub soft_limit: f32,
+    pub gait: f32,
+    pub only_positive: bool,
+}
+
+/// legged_gym's terrain curriculum: at an episode's end a body that walked farther than
+/// `promote` × half the subfield moves a level up, one that walked less than `demote` × its
+/// commanded distance a level down.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LocoCurriculumConfig {
+    pub promote: f32,
+    pub demote: f32,
+}
+
+impl LocoConfig {
+    /// Control steps in one episode.
+    pub fn episode_steps(&self) -> usize {
+        self.sim.episode_steps()
+    }
+}
+
+impl Validate for LocoConfig {
+    fn validate(&self, c: &mut Check) {
+        c.nested("sim", |c| self.sim.validate(c));
+        let m = &self.command;
+        c.range("command.lin_vel_x", m.lin_vel_x, -5.0, 5.0);
+        c.range("command.lin_vel_y", m.lin_vel_y, -5.0, 5.0);
+        c.range("command.ang_vel_z", m.ang_vel_z, -5.0, 5.0);
+        c.within("command.resample_s", m.resample_s, 0.1, 600.0);
+        c.within("command.zero_below", m.zero_below, 0.0, 1.0);
+        c.within("command.action_clip", m.action_clip, 0.1, 100.0);
+        let r = &self.reward;
+        c.within("reward.tracking_sigma", r.tracking_sigma, 0.01, 10.0);
+        for (key, w) in [
+            ("reward.tracking_lin_vel", r.tracking_lin_vel),
+            ("reward.tracking_ang_vel", r.tracking_ang_vel),
+            ("reward.feet_air_time", r.feet_air_time),
+            ("reward.gait", r.gait),
+        ] {
+            c.within(key, w, 0.0, 100.0);
+        }
+        for (key, w) in [
+            ("reward.lin_vel_z", r.lin_vel_z),
+            ("reward.ang_vel_xy", r.ang_vel_xy),
+            ("reward.orientation", r.orientation),
+            ("reward.base_height", r.base_height),
+            ("reward.torques", r.torques),
+            ("reward.dof_acc", r.dof_acc),
+            ("reward.action_rate", r.action_rate),
+            ("reward.collision", r.collision),
+            ("reward.dof_pos_limits", r.dof_pos_limits),
+        ] {
+            c.within(key, w, -1000.0, 0.0);
+        }
+        c.within("reward.soft_limit", r.soft_limit, 0.1, 1.0);
+        c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
+        c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);
+        self.policy.check(c);
+        self.ppo.check(c);
+        self.train.check(c);
+    }
+}

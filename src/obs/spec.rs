@@ -1,0 +1,71 @@
+//! `ExpertSpec`: what an expert reads and does under a training configuration (the wheeled
+//! navigation of `configs/wheel.toml`, the quadruped locomotion of `configs/quad_loco_*.toml`),
+//! so that its checkpoint metadata and its loader are one piece of code for every body kind.
+
+use crate::config::{NetConfig, Validate};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::fmt::Debug;
+
+pub trait ExpertSpec:
+    Clone + Debug + Serialize + DeserializeOwned + Validate + Send + Sync + 'static
+{
+    type Layout: Clone + Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync;
+    /// The format tag of the expert's checkpoint metadata.
+    const FORMAT: &'static str;
+    /// The size of the expert's action.
+    const ACTIONS: usize;
+    /// The expert's observation layout under this configuration.
+    fn layout(&self) -> Self::Layout;
+    /// Values in one row of `layout`.
+    fn row_len(layout: &Self::Layout) -> usize;
+    /// Its networks.
+    fn net(&self) -> &NetConfig;
+    /// A one-line description of `layout` for messages.
+    fn describe(layout: &Self::Layout) -> String;
+}
+
+impl ExpertSpec for crate::config::WheelConfig {
+    type Layout = super::ExpertLayout;
+    const FORMAT: &'static str = "xnav-wheeled-expert/1";
+    const ACTIONS: usize = super::WHEELED_ACTION;
+
+    fn layout(&self) -> Self::Layout {
+        super::ExpertLayout::of(self)
+    }
+
+    fn row_len(layout: &Self::Layout) -> usize {
+        layout.len
+    }
+
+    fn net(&self) -> &NetConfig {
+        &self.policy
+    }
+
+    fn describe(l: &Self::Layout) -> String {
+        format!("{} values, a height scan of {}", l.len, l.height_scan.len())
+    }
+}
+
+impl ExpertSpec for crate::config::LocoConfig {
+    type Layout = super::QuadLayout;
+    const FORMAT: &'static str = "xnav-quadruped-locomotion/1";
+    const ACTIONS: usize = crate::embodiment::JOINTS;
+
+    fn layout(&self) -> Self::Layout {
+        let scan = &self.sim.sensors.height_scan;
+        super::QuadLayout::new(crate::sensors::HeightScan::new(scan).len(), false)
+    }
+
+    fn row_len(layout: &Self::Layout) -> usize {
+        layout.len
+    }
+
+    fn net(&self) -> &NetConfig {
+        &self.policy
+    }
+
+    fn describe(l: &Self::Layout) -> String {
+        format!("{} values, a height scan of {}", l.len, l.height_scan.len())
+    }
+}

@@ -1,0 +1,332 @@
+//! The locomotion task (legged_gym's `LeggedRobot`): velocity commands resampled every few
+//! seconds, the reward as a weighted sum of small named terms (each a function below, its
+//! weight in `[reward]` and multiplied by the control step, the sum clipped at zero with
+//! `only_positive`), and the terrain curriculum by distance walked.
+
+use crate::config::{CommandConfig, LocoCurriculumConfig, LocoRewardConfig};
+use crate::embodiment::{uniform, JOINTS, LEGS};
+use rand::Rng;
+
+/// One control step of one quadruped, as the reward reads it. Velocities and gravity are in
+/// the base frame.
+#[derive(Clone, Debug, Default)]
+pub struct LocoState {
+    /// (v_x, v_y, ω_z), m/s and rad/s.
+    pub command: [f32; 3],
+    pub lin_vel: [f32; 3],
+    pub ang_vel: [f32; 3],
+    /// The projected gravity (unit vector).
+    pub gravity: [f32; 3],
+    /// Base height over the ground beneath it, and the body's standing height, m.
+    pub base_height: f32,
+    pub height_target: f32,
+    /// Joint torques, angles, velocities now and one step before, and their limits.
+    pub torques: [f32; JOINTS],
+    pub q: [f32; JOINTS],
+    pub qd: [f32; JOINTS],
+    pub qd_last: [f32; JOINTS],
+    pub limits: [[f32; 2]; JOINTS],
+    /// The action now and one step before.
+    pub action: [f32; JOINTS],
+    pub action_last: [f32; JOINTS],
+    /// Knees (the thigh's far end) on the ground.
+    pub knee_contacts: usize,
+    /// Per foot: on the ground now, landing in this step, its time in the air before it did
+    /// (s), and whether the gait clock wants it in stance.
+    pub contact: [bool; LEGS],
+    pub first_contact: [bool; LEGS],
+    pub air_time: [f32; LEGS],
+    pub stance: [bool; LEGS],
+    /// The gait clock's swing time, half its period, s.
+    pub swing_s: f32,
+    pub dt: f32,
+}
+
+fn square(x: f32) -> f32 {
+    x * x
+}
+
+fn moving(s: &LocoState, zero_below: f32) -> bool {
+    s.command[0].hypot(s.command[1]) >= zero_below
+}
+
+/// exp(−|c_xy − v_xy|² / σ).
+pub fn tracking_lin_vel(s: &LocoState, sigma: f32) -> f32 {
+    let e = square(s.command[0] - s.lin_vel[0]) + square(s.command[1] - s.lin_vel[1]);
+    (-e / sigma).exp()
+}
+
+/// exp(−(c_ω − ω_z)² / σ).
+pub fn tracking_ang_vel(s: &LocoState, sigma: f32) -> f32 {
+    (-square(s.command[2] - s.ang_vel[2]) / sigma).exp()
+}
+
+/// v_z².
+pub fn lin_vel_z(s: &LocoState) -> f32 {
+    square(s.lin_vel[2])
+}
+
+/// ω_x² + ω_y².
+pub fn ang_vel_xy(s: &LocoState) -> f32 {
+    square(s.ang_vel[0]) + square(s.ang_vel[1])
+}
+
+/// g_x² + g_y²: zero when the base is level.
+pub fn orientation(s: &LocoState) -> f32 {
+    square(s.gravity[0]) + square(s.gravity[1])
+}
+
+/// (h − h_standing)².
+pub fn base_height(s: &LocoState) -> f32 {
+    square(s.base_height - s.height_target)
+}
+
+/// Σ τ².
+pub fn torques(s: &LocoState) -> f32 {
+    s.torques.iter().map(|t| t * t).sum()
+}
+
+/// Σ ((q̇ − q̇_last) / dt)².
+pub fn dof_acc(s: &LocoState) -> f32 {
+    s.qd.iter()
+        .zip(&s.qd_last)
+        .map(|(a, b)| square((a - b) / s.dt))
+        .sum()
+}
+
+/// Σ (a − a_last)².
+pub fn action_rate(s: &LocoState) -> f32 {
+    s.action
+        .iter()
+        .zip(&s.action_last)
+        .map(|(a, b)| square(a - b))
+        .sum()
+}
+
+/// Knees on the ground.
+pub fn collision(s: &LocoState) -> f32 {
+    s.knee_contacts as f32
+}
+
+/// Σ (t_air − t_swing) over the feet landing now, while the command moves the body:
+/// legged_gym's term with its fixed 0.5 s target replaced by the swing time of the episode's
+/// gait clock, so that the two ask for the same stride.
+pub fn feet_air_time(s: &LocoState, zero_below: f32) -> f32 {
+    if !moving(s, zero_below) {
+        return 0.0;
+    }
+    (0..LEGS)
+        .filter(|&f| s.first_contact[f])
+        .map(|f| s.air_time[f] - s.swing_s)
+        .sum()
+}
+
+/// Σ of how far each joint is outside the middle `soft` share of its range, rad.
+pub fn dof_pos_limits(s: &LocoState, soft: f32) -> f32 {
+    s.q.iter()
+        .zip(&s.limits)
+        .map(|(&q, &[lo, hi])| {
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo) * soft);
+            (mid - half - q).max(0.0) + (q - mid - half).max(0.0)
+        })
+        .sum()
+}
+
+/// The share of feet whose contact is what the gait clock asks: in stance or in swing by the
+/// trot's phase while the command moves the body, all in stance when it is zero (Walk These
+/// Ways' contact tracking, with contacts read as on/off).
+pub fn gait(s: &LocoState, zero_below: f32) -> f32 {
+    let go = moving(s, zero_below);
+    let hits = (0..LEGS)
+        .filter(|&f| s.contact[f] == (s.stance[f] || !go))
+        .count();
+    hits as f32 / LEGS as f32
+}
+
+/// The step's reward, and its linear tracking kernel (the task score an episode averages).
+pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32) {
+    let lin = tracking_lin_vel(s, w.tracking_sigma);
+    let sum = w.tracking_lin_vel * lin
+        + w.tracking_ang_vel * tracking_ang_vel(s, w.tracking_sigma)
+        + w.lin_vel_z * lin_vel_z(s)
+        + w.ang_vel_xy * ang_vel_xy(s)
+        + w.orientation * orientation(s)
+        + w.base_height * base_height(s)
+        + w.torques * torques(s)
+        + w.dof_acc * dof_acc(s)
+        + w.action_rate * action_rate(s)
+        + w.collision * collision(s)
+        + w.feet_air_time * feet_air_time(s, zero_below)
+        + w.dof_pos_limits * dof_pos_limits(s, w.soft_limit)
+        + w.gait * gait(s, zero_below);
+    let r = sum * s.dt;
+    (if w.only_positive { r.max(0.0) } else { r }, lin)
+}
+
+/// A command drawn uniformly from the ranges; a planar part slower than `zero_below` is zero.
+pub fn sample_command(cfg: &CommandConfig, rng: &mut impl Rng) -> [f32; 3] {
+    let mut c = [
+        uniform(rng, cfg.lin_vel_x),
+        uniform(rng, cfg.lin_vel_y),
+        uniform(rng, cfg.ang_vel_z),
+    ];
+    if c[0].hypot(c[1]) < cfg.zero_below {
+        c[0] = 0.0;
+        c[1] = 0.0;
+    }
+    c
+}
+
+/// legged_gym's `_update_terrain_curriculum`: the level after an episode on `level` of `rows`
+/// in which the body walked `walked` m, was commanded `commanded` m, on a subfield of
+/// half-size `half`. Past the last level it goes to a random one.
+pub fn next_level(
+    cfg: &LocoCurriculumConfig,
+    (level, rows): (usize, usize),
+    walked: f32,
+    commanded: f32,
+    half: f32,
+    rng: &mut impl Rng,
+) -> usize {
+    if walked > cfg.promote * half {
+        if level + 1 < rows {
+            level + 1
+        } else {
+            rng.random_range(0..rows)
+        }
+    } else if walked < cfg.demote * commanded {
+        level.saturating_sub(1)
+    } else {
+        level
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::LocoConfig;
+
+    fn weights() -> LocoRewardConfig {
+        crate::config::parse::<LocoConfig>(
+            include_str!("../../configs/quad_loco_small.toml"),
+            std::path::Path::new("configs/quad_loco_small.toml"),
+        )
+        .unwrap()
+        .reward
+    }
+
+    fn standing() -> LocoState {
+        LocoState {
+            gravity: [0.0, 0.0, -1.0],
+            base_height: 0.3,
+            height_target: 0.3,
+            limits: [[-1.0, 1.0]; JOINTS],
+            contact: [true; LEGS],
+            dt: 0.02,
+            ..LocoState::default()
+        }
+    }
+
+    /// A body that does what it is told earns both tracking kernels in full; one that walks
+    /// at 1 m/s against a zero command earns exp(−1/σ) of the linear one.
+    #[test]
+    fn tracking_is_one_on_command_and_falls_off_with_the_error() {
+        let mut s = standing();
+        s.command = [0.6, -0.2, 0.5];
+        s.lin_vel = [0.6, -0.2, 0.0];
+        s.ang_vel = [0.0, 0.0, 0.5];
+        assert_eq!(tracking_lin_vel(&s, 0.25), 1.0);
+        assert_eq!(tracking_ang_vel(&s, 0.25), 1.0);
+        s.command = [0.0; 3];
+        s.lin_vel = [1.0, 0.0, 0.0];
+        assert!((tracking_lin_vel(&s, 0.25) - (-4.0f32).exp()).abs() < 1e-6);
+    }
+
+    /// Each penalty is zero for a level body standing still at rest inside its limits, and
+    /// positive for the motion it names.
+    #[test]
+    fn penalties_are_zero_at_rest_and_grow_with_what_they_name() {
+        let s = standing();
+        for f in [
+            lin_vel_z,
+            ang_vel_xy,
+            orientation,
+            base_height,
+            torques,
+            dof_acc,
+        ] {
+            assert_eq!(f(&s), 0.0);
+        }
+        assert_eq!(action_rate(&s), 0.0);
+        assert_eq!(dof_pos_limits(&s, 0.9), 0.0);
+        let mut m = standing();
+        m.lin_vel[2] = 0.5;
+        m.ang_vel = [0.3, -0.4, 0.0];
+        m.gravity = [0.6, 0.0, -0.8];
+        m.base_height = 0.2;
+        m.torques[3] = 2.0;
+        m.qd[5] = 0.1;
+        m.action[7] = 0.5;
+        m.q[0] = 0.95;
+        m.knee_contacts = 2;
+        assert!((lin_vel_z(&m) - 0.25).abs() < 1e-6);
+        assert!((ang_vel_xy(&m) - 0.25).abs() < 1e-6);
+        assert!((orientation(&m) - 0.36).abs() < 1e-6);
+        assert!((base_height(&m) - 0.01).abs() < 1e-6);
+        assert_eq!(torques(&m), 4.0);
+        assert!((dof_acc(&m) - 25.0).abs() < 1e-3);
+        assert_eq!(action_rate(&m), 0.25);
+        assert!((dof_pos_limits(&m, 0.9) - 0.05).abs() < 1e-6);
+        assert_eq!(collision(&m), 2.0);
+    }
+
+    /// Feet landing after 0.7 s in the air earn 0.2 s each over a 0.5 s swing, only while the
+    /// body is told to move; the gait term counts feet in the phase the clock asks.
+    #[test]
+    fn air_time_pays_at_landing_and_gait_follows_the_clock() {
+        let mut s = standing();
+        s.command = [0.5, 0.0, 0.0];
+        s.first_contact = [true, false, false, true];
+        s.air_time = [0.7, 0.0, 0.0, 0.7];
+        s.swing_s = 0.5;
+        assert!((feet_air_time(&s, 0.2) - 0.4).abs() < 1e-6);
+        s.stance = [true, false, false, true];
+        s.contact = [true, false, true, true];
+        assert_eq!(gait(&s, 0.2), 0.75);
+        s.command = [0.0; 3];
+        assert_eq!(feet_air_time(&s, 0.2), 0.0);
+        assert_eq!(gait(&s, 0.2), 0.75);
+        s.contact = [true; LEGS];
+        assert_eq!(gait(&s, 0.2), 1.0);
+    }
+
+    /// The shipped weights pay a body tracking its command while standing level, and clip a
+    /// falling, flailing one at zero.
+    #[test]
+    fn the_shipped_sum_pays_tracking_and_clips_at_zero() {
+        let w = weights();
+        let mut s = standing();
+        s.command = [0.5, 0.0, 0.0];
+        s.lin_vel = [0.5, 0.0, 0.0];
+        let (r, lin) = reward(&w, 0.2, &s);
+        assert!(r > 0.0 && lin == 1.0);
+        s.lin_vel = [-1.0, 1.0, 2.0];
+        s.ang_vel = [5.0, 5.0, 0.0];
+        s.knee_contacts = 4;
+        assert_eq!(reward(&w, 0.2, &s).0, 0.0);
+    }
+
+    #[test]
+    fn curriculum_promotes_far_walkers_and_demotes_short_ones() {
+        let cfg = LocoCurriculumConfig {
+            promote: 1.0,
+            demote: 0.5,
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+        use rand::SeedableRng;
+        assert_eq!(next_level(&cfg, (3, 10), 6.0, 10.0, 5.0, &mut rng), 4);
+        assert_eq!(next_level(&cfg, (3, 10), 4.0, 10.0, 5.0, &mut rng), 2);
+        assert_eq!(next_level(&cfg, (3, 10), 4.0, 6.0, 5.0, &mut rng), 3);
+        assert!(next_level(&cfg, (9, 10), 6.0, 10.0, 5.0, &mut rng) < 10);
+    }
+}

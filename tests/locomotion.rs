@@ -1,0 +1,137 @@
+//! The locomotion task on the quadruped envs: one trainer drives wheels and legs alike, falls
+//! end episodes and count as failures, a standing body is paid and stays up, commands reach
+//! the observation.
+
+mod common;
+
+use rand::{Rng, SeedableRng};
+use std::sync::Arc;
+use xnav::config::{load, LocoConfig, QuadrupedConfig, TerrainKind, WheelConfig};
+use xnav::embodiment::{named_quadruped, JOINTS};
+use xnav::env::{Bodies, QuadrupedEnv, TrainEnv};
+use xnav::rl::runner::{resume_trainer, save_checkpoint};
+use xnav::rl::Trainer;
+use xnav::terrain::HardGrid;
+
+/// The shipped small-class locomotion file with a few envs, small terrain and tiny networks.
+fn tiny_loco() -> LocoConfig {
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/quad_loco_small.toml"
+    ));
+    let mut cfg: LocoConfig = load(path).unwrap();
+    cfg.sim.env.num_envs = 6;
+    cfg.sim.terrain.rows = 3;
+    cfg.sim.terrain.cols = 5;
+    cfg.ppo.steps_per_env = 8;
+    cfg.ppo.epochs = 1;
+    cfg.ppo.minibatches = 2;
+    cfg.policy.actor_hidden = vec![16];
+    cfg.policy.critic_hidden = vec![16];
+    cfg
+}
+
+fn go2_env(kind: TerrainKind, n: usize) -> QuadrupedEnv {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.env.num_envs = n;
+    let go2 = Arc::new(named_quadruped("go2").unwrap().body);
+    let grid = Arc::new(HardGrid::of_kind(&cfg.terrain, &cfg.hard_terrain, kind));
+    QuadrupedEnv::new(&cfg, grid, Bodies::Named(go2), false).unwrap()
+}
+
+/// The same trainer, checkpoint and resume code runs a wheeled and a quadruped task: each
+/// iteration steps every env `steps_per_env` times, and a resumed quadruped run continues its
+/// count and its normaliser.
+#[test]
+fn one_trainer_runs_wheels_and_legs_and_resumes_both() {
+    let loco = tiny_loco();
+    let mut legs = Trainer::new(&loco).unwrap();
+    assert_eq!(legs.layout.len, 30 + 3 + 4 + 12 + 12 + 17 * 11);
+    let a = legs.iteration();
+    let b = legs.iteration();
+    assert_eq!(b.env_steps, 2 * 6 * 8);
+    assert!(a.mean_return.is_nan() || a.mean_return >= 0.0);
+    let stem = common::scratch("loco", "resume").join("iter_2");
+    let weights = save_checkpoint(&legs, &stem, &b, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 2).unwrap();
+    let (resumed, state) = resume_trainer(&loco, &weights).unwrap();
+    assert_eq!(state.iteration, 2);
+    assert_eq!(resumed.normalizer, legs.normalizer);
+    assert_eq!(resumed.layout, legs.layout);
+
+    let mut wheels = WheelConfig::shipped();
+    wheels.env.num_envs = 4;
+    wheels.terrain.cols = 2;
+    wheels.ppo.steps_per_env = 4;
+    wheels.policy.actor_hidden = vec![8];
+    wheels.policy.critic_hidden = vec![8];
+    let mut w = Trainer::new(&wheels).unwrap();
+    assert_eq!(w.iteration().env_steps, 16);
+    // A wheeled checkpoint is not a quadruped one.
+    let wstem = common::scratch("loco", "foreign").join("iter_1");
+    let s = w.iteration();
+    let wweights = save_checkpoint(&w, &wstem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&wstem, 1).unwrap();
+    let err = resume_trainer(&loco, &wweights)
+        .err()
+        .expect("a foreign checkpoint");
+    assert!(err.to_string().contains("iter_1"), "{err}");
+}
+
+/// Go2 standing still under a zero command stays up for 5 s and is paid for every step of it
+/// (tracking in full, all feet in stance); flailing at the action clip makes bodies fall, and
+/// each fall ends its episode as a failure.
+#[test]
+fn standing_is_paid_and_falls_end_episodes_as_failures() {
+    let mut cfg = tiny_loco();
+    cfg.sim.bodies.layouts = vec![xnav::embodiment::LegLayout::Fe];
+    cfg.command.lin_vel_x = [0.0, 0.0];
+    cfg.command.lin_vel_y = [0.0, 0.0];
+    cfg.command.ang_vel_z = [0.0, 0.0];
+    cfg.sim.domain_rand.push_velocity = 0.0;
+    cfg.sim.hard_terrain.kinds = vec![TerrainKind::Flat];
+    let mut env = QuadrupedEnv::training(&cfg).unwrap();
+    let n = env.num_envs();
+    let zero = vec![0.0; JOINTS * n];
+    let mut paid = 0;
+    for _ in 0..250 {
+        TrainEnv::step(&mut env, &zero);
+        for t in env.transitions() {
+            assert!(!t.done || t.success, "a standing body fell");
+            paid += (t.reward > 0.0) as usize;
+        }
+    }
+    assert!(paid > 240 * n, "{paid} of {} steps paid", 250 * n);
+
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut falls = 0;
+    for _ in 0..200 {
+        let wild: Vec<f32> = (0..JOINTS * n)
+            .map(|_| rng.random_range(-4.0..4.0))
+            .collect();
+        TrainEnv::step(&mut env, &wild);
+        for (t, i) in env.transitions().iter().zip(env.infos()) {
+            assert_eq!(i.fell || i.blew_up, t.done && !t.success);
+            if i.fell {
+                assert!(i.reset && t.done);
+                falls += 1;
+            }
+        }
+    }
+    assert!(falls > 0, "no fall in 200 steps at the action clip");
+}
+
+/// A command set on an env is in its observation row, and a walking policy's row tells the
+/// command apart from the gait clock.
+#[test]
+fn a_set_command_is_in_the_observation() {
+    let mut env = go2_env(TerrainKind::Flat, 2);
+    env.set_command(1, [0.7, -0.1, 0.3]);
+    let l = env.layout().clone();
+    let row = |e: &QuadrupedEnv, i: usize| e.obs()[i * l.len..(i + 1) * l.len].to_vec();
+    assert_eq!(&row(&env, 1)[l.command.clone()], &[0.7, -0.1, 0.3]);
+    env.step(&[0.0; 2 * JOINTS]);
+    assert_eq!(&row(&env, 1)[l.command.clone()], &[0.7, -0.1, 0.3]);
+    assert_eq!(&row(&env, 0)[l.command.clone()], &[0.0, 0.0, 0.0]);
+    assert!(l.rays.is_empty());
+}
