@@ -330,11 +330,8 @@ fn a_quadruped_robot_says_what_to_run_instead_and_exits_2() {
         let (code, _, err) = xnav(&["eval", "--robot", robot, "--trials", "1"]);
         assert_eq!(code, 2, "{err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        assert!(err.contains("quadruped"), "{err}");
-        assert!(
-            err.contains(&format!("xnav preview --robot {robot} --side")),
-            "{err}"
-        );
+        assert!(err.contains("quadruped") && err.contains(robot), "{err}");
+        assert!(err.contains("--policy dwa"), "{err}");
         assert!(!err.contains("unknown robot"), "{err}");
     }
 }

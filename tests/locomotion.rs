@@ -135,3 +135,44 @@ fn a_set_command_is_in_the_observation() {
     assert_eq!(&row(&env, 0)[l.command.clone()], &[0.0, 0.0, 0.0]);
     assert!(l.rays.is_empty());
 }
+
+/// The legs' evaluation end to end on a tiny case: DWA walked by a (barely trained)
+/// locomotion checkpoint on Go2; every trial ends, each fall is a failed trial of class
+/// `fell`, and the summary's fall rate counts them.
+#[test]
+fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
+    use xnav::config::{DwaConfig, SizeClass};
+    use xnav::eval::{evaluate_legs, CameraChoice, LegRobot, Protocol, TrialClass};
+    use xnav::policy::{Dwa, LocoPolicy};
+    let mut legs = Trainer::new(&tiny_loco()).unwrap();
+    let stats = legs.iteration();
+    let stem = common::scratch("loco", "eval").join("loco");
+    let weights = save_checkpoint(&legs, &stem, &stats, 1.0, "test").unwrap();
+    let mut locos = vec![LocoPolicy::load(&weights).unwrap()];
+    assert_eq!(locos[0].class(), SizeClass::Small);
+    let protocol = Protocol {
+        trials: 6,
+        layouts: 100,
+        max_steps: 150,
+        seed: 0,
+        camera: CameraChoice::Sim,
+    };
+    let go2 = Arc::new(named_quadruped("go2").unwrap().body);
+    let robots = vec![("go2".to_string(), LegRobot::Named(go2))];
+    let task = WheelConfig::shipped().task;
+    let mut dwa = Dwa::new(DwaConfig::shipped());
+    let s = &evaluate_legs(&task, &protocol, &robots, &mut dwa, &mut locos).unwrap()[0];
+    assert_eq!(s.trials + s.infeasible, 6);
+    let fell = s.classes[&TrialClass::Fell];
+    assert!(
+        (s.fall_rate - fell).abs() < 1e-9,
+        "{} vs {fell}",
+        s.fall_rate
+    );
+    assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    // The large class has no policy among those loaded: one line saying so.
+    let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
+    let err =
+        evaluate_legs(&task, &protocol, &large, &mut dwa, &mut locos).expect_err("no large policy");
+    assert!(err.to_string().contains("Large"), "{err}");
+}

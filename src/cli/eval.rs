@@ -4,22 +4,32 @@
 use super::{config_or, ConfigArg};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use xnav::config::{DwaConfig, InferenceMode, WheelConfig};
-use xnav::embodiment::{from_urdf, named, RANDOM_WHEELED};
+use std::sync::Arc;
+use xnav::config::{DwaConfig, InferenceMode, SizeClass, WheelConfig};
+use xnav::embodiment::{from_urdf, named, named_quadruped, quadruped_names, RANDOM_WHEELED};
 use xnav::env::RaySource;
 use xnav::eval::{
-    evaluate, level_table, table, CameraChoice, Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS,
-    MAX_STEPS,
+    evaluate, evaluate_legs, level_table, size_class, table, CameraChoice, LegRobot, Oracle,
+    PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
 };
 use xnav::policy::expert::SHIPPED;
-use xnav::policy::{nav_act, Dwa, Expert, NavActPolicy, Policy};
+use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy};
 use xnav::Error;
+
+/// The random quadrupeds of each size class, as `--robot` names them.
+const RANDOM_QUADRUPEDS: [(&str, SizeClass); 2] = [
+    ("random-quadruped-small", SizeClass::Small),
+    ("random-quadruped-large", SizeClass::Large),
+];
 
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
     config: ConfigArg,
-    /// Robots, comma-separated: jackal, dingo, create3, turtlebot2, random-wheeled (see `xnav robots`).
+    /// Robots, comma-separated: jackal, dingo, create3, turtlebot2, random-wheeled; the
+    /// quadrupeds go2, a1, anymal_b, random-quadruped-small, random-quadruped-large (see
+    /// `xnav robots`). Quadrupeds run the legs' protocol (rough obstacle fields and hard
+    /// terrains) with `--policy dwa` walked by the locomotion policy of their size class.
     #[arg(long, value_delimiter = ',', default_value = "jackal")]
     robot: Vec<String>,
     /// Evaluate a differential-drive robot described by this URDF instead of named robots.
@@ -36,6 +46,10 @@ pub struct Args {
     /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
     #[arg(long, value_delimiter = ',', default_value = "xnav")]
     policy: Vec<String>,
+    /// Locomotion checkpoints that walk the quadrupeds' commands, one per size class
+    /// (default: the shipped assets/policies/quad_loco_{small,large}).
+    #[arg(long, value_name = "CKPT", value_delimiter = ',')]
+    loco: Vec<PathBuf>,
     /// DWA weights and sampling (default: the shipped configs/dwa.toml).
     #[arg(long, value_name = "TOML")]
     dwa_config: Option<PathBuf>,
@@ -77,25 +91,53 @@ enum Rays {
     Fast,
 }
 
+/// A quadruped `--robot` name: a named one or a random one of a size class.
+fn leg_robot(name: &str) -> xnav::Result<Option<LegRobot>> {
+    if let Some((_, class)) = RANDOM_QUADRUPEDS.iter().find(|r| r.0 == name) {
+        return Ok(Some(LegRobot::Random(*class)));
+    }
+    if quadruped_names().contains(&name) {
+        return Ok(Some(LegRobot::Named(Arc::new(named_quadruped(name)?.body))));
+    }
+    Ok(None)
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
     let cfg = config_or(args.config.config.as_deref(), WheelConfig::shipped)?;
-    let robots: Vec<(String, RobotChoice)> = match &args.urdf {
+    let mut robots: Vec<(String, RobotChoice)> = Vec::new();
+    let mut legs: Vec<(String, LegRobot)> = Vec::new();
+    match &args.urdf {
         Some(path) => {
             let r = from_urdf(path, args.robot_config.as_deref())?;
-            vec![(r.name.clone(), RobotChoice::Named(r))]
+            robots.push((r.name.clone(), RobotChoice::Named(r)));
         }
-        None => args
-            .robot
-            .iter()
-            .map(|name| {
-                Ok(if name == RANDOM_WHEELED {
-                    (name.clone(), RobotChoice::RandomWheeled)
+        None => {
+            for name in &args.robot {
+                if let Some(leg) = leg_robot(name)? {
+                    legs.push((name.clone(), leg));
+                } else if name == RANDOM_WHEELED {
+                    robots.push((name.clone(), RobotChoice::RandomWheeled));
                 } else {
-                    (name.clone(), RobotChoice::Named(named(name)?))
-                })
-            })
-            .collect::<xnav::Result<_>>()?,
-    };
+                    robots.push((name.clone(), RobotChoice::Named(named(name)?)));
+                }
+            }
+        }
+    }
+    if let Some(p) = args
+        .policy
+        .iter()
+        .find(|p| *p != "dwa")
+        .filter(|_| !legs.is_empty())
+    {
+        return Err(Error::Flag {
+            flag: format!("--policy {p}"),
+            message: format!(
+                "xnav has no navigation policy for quadrupeds ({}) yet; run `--policy dwa`, DWA walked by the locomotion policy of the robot's size class",
+                legs.iter().map(|l| l.0.as_str()).collect::<Vec<_>>().join(", ")
+            ),
+        }
+        .into());
+    }
     let dwa_cfg = match &args.dwa_config {
         Some(p) => xnav::config::load(p)?,
         None => DwaConfig::shipped(),
@@ -114,8 +156,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .collect::<anyhow::Result<Vec<_>>>()?;
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
+    if !legs.is_empty() {
+        let mut locos = locomotion_policies(&args.loco, &legs)?;
+        for policy in policies.iter_mut() {
+            summaries.extend(evaluate_legs(
+                &cfg.task,
+                &protocol,
+                &legs,
+                policy.as_mut(),
+                &mut locos,
+            )?);
+        }
+    }
     let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
-    for policy in policies.iter_mut() {
+    for policy in policies.iter_mut().filter(|_| !robots.is_empty()) {
         let rays = match args.rays {
             _ if !policy.reads_rays() => RaySource::Off,
             Rays::Camera => RaySource::Camera,
@@ -135,8 +189,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     print!("{}", table(&summaries));
     for s in &summaries {
         println!(
-            "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, {} infeasible, {:.0} s",
-            s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.infeasible, s.wall_s
+            "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, fall rate {:.3}, {} infeasible, {:.0} s",
+            s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.fall_rate, s.infeasible, s.wall_s
         );
     }
     for s in &summaries {
@@ -166,6 +220,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The locomotion policies the quadrupeds of `legs` walk with: those of `given`, else the
+/// shipped one of each size class they need.
+fn locomotion_policies(
+    given: &[PathBuf],
+    legs: &[(String, LegRobot)],
+) -> xnav::Result<Vec<LocoPolicy>> {
+    if !given.is_empty() {
+        return given.iter().map(|p| LocoPolicy::load(p)).collect();
+    }
+    let mut classes: Vec<SizeClass> = Vec::new();
+    for (_, robot) in legs {
+        let class = match robot {
+            LegRobot::Named(b) => size_class(b),
+            LegRobot::Random(c) => *c,
+        };
+        if !classes.contains(&class) {
+            classes.push(class);
+        }
+    }
+    classes.into_iter().map(LocoPolicy::shipped).collect()
 }
 
 /// `dwa`, `oracle`, the shipped expert, or a checkpoint (an expert's, whose height scan must match

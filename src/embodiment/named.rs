@@ -105,8 +105,8 @@ pub fn named(name: &str) -> Result<NamedRobot> {
     let Some(&(name, urdf, toml)) = ROBOTS.iter().find(|r| r.0 == name) else {
         let message = if quadruped_names().contains(&name) {
             format!(
-                "a quadruped, and xnav has no navigation policy for quadrupeds yet; evaluate a \
-                 wheeled robot ({}), or look at {name} with `xnav preview --robot {name} --side`",
+                "a quadruped, not a wheeled robot ({}); `xnav eval --robot {name} --policy dwa` \
+                 evaluates it, and `xnav preview --robot {name} --side` draws it",
                 names().join(", ")
             )
         } else {

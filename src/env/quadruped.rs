@@ -45,6 +45,16 @@ pub enum Bodies {
     Named(Arc<QuadrupedBody>),
 }
 
+/// Where one evaluation trial starts: its body, its subfield, the base's `(x, y, yaw)` there,
+/// and the random stream its env draws from.
+#[derive(Clone, Debug)]
+pub struct QuadStart {
+    pub body: Arc<QuadrupedBody>,
+    pub field: usize,
+    pub pose: (f32, f32, f32),
+    pub stream: u64,
+}
+
 /// How one env's last control step ended.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct QuadStepInfo {
@@ -58,6 +68,10 @@ pub struct QuadStepInfo {
     pub tracking: f32,
     /// The episode ended by its time limit or by walking off its subfield.
     pub time_out: bool,
+    /// It walked off its subfield.
+    pub out_of_bounds: bool,
+    /// A foot or a knee is inside an obstacle, below its top.
+    pub collided: bool,
     /// The level of the subfield the step was taken on.
     pub level: usize,
 }
@@ -74,11 +88,17 @@ struct Context {
     noise: QuadNoise,
     /// Training: the locomotion task's commands, reward and curriculum.
     task: Option<LocoConfig>,
+    /// Envs start a new episode when one ends (training, benchmarks), or stop (trials).
+    auto_reset: bool,
 }
 
 struct Slot {
     rng: ChaCha8Rng,
     index: usize,
+    /// An evaluation trial's start, which every draw keeps.
+    fixed: Option<QuadStart>,
+    /// A trial that ended: no longer stepped.
+    finished: bool,
     sim: QuadrupedSim,
     body: Arc<QuadrupedBody>,
     field: usize,
@@ -128,6 +148,34 @@ impl QuadrupedEnv {
         rays: bool,
     ) -> Result<Self> {
         Self::build(cfg, grid, bodies, rays, None)
+    }
+
+    /// One env per trial, each its body at its start, run once: an env whose trial ended
+    /// (time-out, fall, off the field) stops, its row keeping its last observation.
+    pub fn trials(
+        cfg: &QuadrupedConfig,
+        grid: Arc<HardGrid>,
+        starts: &[QuadStart],
+        rays: bool,
+    ) -> Result<Self> {
+        let mut cfg = cfg.clone();
+        cfg.env.num_envs = starts.len();
+        let body = starts
+            .first()
+            .map(|s| s.body.clone())
+            .ok_or_else(|| Error::config("--trials", "no trial to run"))?;
+        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, None)?;
+        env.ctx.auto_reset = false;
+        let ctx = &env.ctx;
+        env.slots
+            .par_iter_mut()
+            .zip(env.obs.par_chunks_mut(ctx.layout.len))
+            .zip(starts.par_iter())
+            .for_each(|((slot, row), start)| {
+                *slot = Slot::new(ctx, start.stream as usize, 0, Some(start.clone()));
+                slot.observe(ctx, row);
+            });
+        Ok(env)
     }
 
     /// Locomotion training envs: random bodies of the size class on the configured hard
@@ -184,12 +232,13 @@ impl QuadrupedEnv {
                 joint_vel: s.joint_vel_noise,
             },
             task,
+            auto_reset: true,
         };
         let n = cfg.env.num_envs;
         let levels = (cfg.terrain.initial_level_max + 1).min(ctx.grid.rows);
         let slots: Vec<Slot> = (0..n)
             .into_par_iter()
-            .map(|i| Slot::new(&ctx, i, i % levels))
+            .map(|i| Slot::new(&ctx, i, i % levels, None))
             .collect();
         let mut env = QuadrupedEnv {
             obs: vec![0.0; n * ctx.layout.len],
@@ -229,6 +278,10 @@ impl QuadrupedEnv {
             .zip(self.infos.par_iter_mut())
             .zip(actions.par_chunks(JOINTS))
             .for_each(|(((slot, row), info), a)| {
+                if slot.finished {
+                    *info = QuadStepInfo::default();
+                    return;
+                }
                 *info = slot.step(ctx, a);
                 slot.observe(ctx, row);
             });
@@ -245,6 +298,11 @@ impl QuadrupedEnv {
                 };
             }
         }
+    }
+
+    /// Stops stepping env `i` (a trial that ended).
+    pub fn finish(&mut self, i: usize) {
+        self.slots[i].finished = true;
     }
 
     /// Sets env `i`'s velocity command (v_x, v_y, ω_z) in its base frame, m/s and rad/s, and
@@ -304,14 +362,16 @@ impl QuadrupedEnv {
 }
 
 impl Slot {
-    fn new(ctx: &Context, index: usize, level: usize) -> Self {
+    fn new(ctx: &Context, index: usize, level: usize, fixed: Option<QuadStart>) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.cfg.env.seed);
         rng.set_stream(index as u64);
-        let (body, field, sim, features) = Self::draw(ctx, &mut rng, index, level);
+        let (body, field, sim, features) = Self::draw(ctx, &mut rng, index, level, fixed.as_ref());
         let mut slot = Slot {
             features,
             rng,
             index,
+            fixed,
+            finished: false,
             sim,
             body,
             field,
@@ -342,19 +402,24 @@ impl Slot {
         rng: &mut ChaCha8Rng,
         index: usize,
         level: usize,
+        fixed: Option<&QuadStart>,
     ) -> (Arc<QuadrupedBody>, usize, QuadrupedSim, [f32; 12]) {
-        let body = match &ctx.bodies {
-            Bodies::Named(b) => b.clone(),
+        let body = match (&ctx.bodies, fixed) {
+            (_, Some(start)) => start.body.clone(),
+            (Bodies::Named(b), None) => b.clone(),
             // `QuadrupedEnv::new` drew a standing body from these ranges, so a run of failed
             // draws ends.
-            Bodies::Sampled(ranges, layouts) => Arc::new(loop {
+            (Bodies::Sampled(ranges, layouts), None) => Arc::new(loop {
                 if let Ok(b) = sample_quadruped(ranges, layouts[index % layouts.len()], rng) {
                     break b;
                 }
             }),
         };
         let grid = &ctx.grid;
-        let field = level * grid.cols + rng.random_range(0..grid.cols);
+        let field = match fixed {
+            Some(start) => start.field,
+            None => level * grid.cols + rng.random_range(0..grid.cols),
+        };
         let d = &ctx.cfg.domain_rand;
         let dynamics = Dynamics {
             friction: uniform(rng, d.friction),
@@ -363,9 +428,12 @@ impl Slot {
         };
         let f = &grid.fields[field];
         let c = 0.5 * f.raster.size();
-        let yaw = rng.random_range(0.0..std::f32::consts::TAU);
-        let z = f.start_height() + body.standing_height() + 0.02;
-        let pose = Pose::from_parts(Vector::new(c, c, z), Rotation::from_rotation_z(yaw));
+        let (x, y, yaw) = match fixed {
+            Some(start) => start.pose,
+            None => (c, c, rng.random_range(0.0..std::f32::consts::TAU)),
+        };
+        let z = f.raster.height_at(x, y) + body.standing_height() + 0.02;
+        let pose = Pose::from_parts(Vector::new(x, y, z), Rotation::from_rotation_z(yaw));
         let sim = QuadrupedSim::new(
             body.clone(),
             &ctx.ground[field],
@@ -403,7 +471,13 @@ impl Slot {
 
     /// A new episode with a fresh draw, on this env's level.
     fn reset(&mut self, ctx: &Context) {
-        let (body, field, sim, features) = Self::draw(ctx, &mut self.rng, self.index, self.level);
+        let (body, field, sim, features) = Self::draw(
+            ctx,
+            &mut self.rng,
+            self.index,
+            self.level,
+            self.fixed.as_ref(),
+        );
         self.sim = sim;
         self.features = features;
         self.body = body;
@@ -458,6 +532,8 @@ impl Slot {
             fell,
             blew_up,
             time_out: !(blew_up || fell) && (off || timeout),
+            out_of_bounds: !(blew_up || fell) && off,
+            collided: self.in_obstacle(raster),
             level: self.level,
             ..QuadStepInfo::default()
         };
@@ -488,9 +564,24 @@ impl Slot {
             }
         }
         if info.reset {
-            self.reset(ctx);
+            if ctx.auto_reset {
+                self.reset(ctx);
+            } else {
+                self.finished = true;
+            }
         }
         info
+    }
+
+    /// Whether a foot or a knee is inside an obstacle cell, below its top.
+    fn in_obstacle(&self, raster: &Raster) -> bool {
+        (0..LEGS)
+            .flat_map(|leg| [self.sim.foot_position(leg), self.sim.knee_position(leg)])
+            .any(|p| {
+                raster
+                    .cell_of(p.x, p.y)
+                    .is_some_and(|c| raster.dist[c] == 0 && p.z < raster.height[c])
+            })
     }
 
     /// Whether a corner of the base's box is at or below the ground under it.

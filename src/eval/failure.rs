@@ -4,6 +4,7 @@
 //!
 //! The classes, tested in this order (the first that holds wins):
 //! - `out_of_bounds`: the body left its subfield.
+//! - `fell`: a quadruped fell (base or knee on the ground, or its base tilted past 60°).
 //! - `success_rested`: within the tolerance and at rest there for 1 s before the time-out
 //!   (the trial ended early).
 //! - `success_unrested`: within the tolerance at the time-out, never having rested 1 s.
@@ -61,11 +62,12 @@ pub enum TrialClass {
     #[default]
     Wandering,
     OutOfBounds,
+    Fell,
 }
 
 impl TrialClass {
     /// Every class, in the report's column order.
-    pub const ALL: [TrialClass; 9] = [
+    pub const ALL: [TrialClass; 10] = [
         TrialClass::SuccessRested,
         TrialClass::SuccessUnrested,
         TrialClass::ArrivedLeft,
@@ -75,6 +77,7 @@ impl TrialClass {
         TrialClass::Oscillating,
         TrialClass::Wandering,
         TrialClass::OutOfBounds,
+        TrialClass::Fell,
     ];
 
     /// Its name in the JSON and the text report.
@@ -89,6 +92,7 @@ impl TrialClass {
             TrialClass::Oscillating => "oscillating",
             TrialClass::Wandering => "wandering",
             TrialClass::OutOfBounds => "out_of_bounds",
+            TrialClass::Fell => "fell",
         }
     }
 }
@@ -97,6 +101,7 @@ impl TrialClass {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ending {
     pub out_of_bounds: bool,
+    pub fell: bool,
     /// Within the tolerance at the end.
     pub success: bool,
     /// Ended early, at rest at the goal.
@@ -233,6 +238,9 @@ pub fn classify(ending: Ending, trace: &Trace) -> TrialClass {
     if ending.out_of_bounds {
         return TrialClass::OutOfBounds;
     }
+    if ending.fell {
+        return TrialClass::Fell;
+    }
     if ending.success {
         return if ending.rested {
             TrialClass::SuccessRested
@@ -270,6 +278,7 @@ mod tests {
     const DT: f32 = 0.02;
     const TIMED_OUT: Ending = Ending {
         out_of_bounds: false,
+        fell: false,
         success: false,
         rested: false,
         reached: false,
@@ -298,6 +307,12 @@ mod tests {
             ..TIMED_OUT
         };
         assert_eq!(c(oob), TrialClass::OutOfBounds);
+        let fell = Ending {
+            fell: true,
+            reached: true,
+            ..TIMED_OUT
+        };
+        assert_eq!(c(fell), TrialClass::Fell);
         let rested = Ending {
             success: true,
             rested: true,

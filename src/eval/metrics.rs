@@ -22,6 +22,8 @@ pub struct TrialResult {
     pub time_to_goal: Option<f32>,
     pub final_distance: f32,
     pub out_of_bounds: bool,
+    /// A quadruped that fell (which ends its trial as a failure).
+    pub fell: bool,
     /// Ended early, having rested at the goal for 1 s.
     pub rested: bool,
     pub steps: u32,

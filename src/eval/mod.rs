@@ -4,6 +4,7 @@
 
 pub mod failure;
 mod geodesic;
+pub mod legs;
 mod metrics;
 mod oracle;
 mod plot;
@@ -14,6 +15,7 @@ pub mod tracking;
 
 pub use failure::TrialClass;
 pub use geodesic::FreeMap;
+pub use legs::{evaluate_legs, LegRobot};
 pub use metrics::{spl, success_rate, TrialResult};
 pub use oracle::Oracle;
 pub use plot::PathPlot;

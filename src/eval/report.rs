@@ -32,6 +32,8 @@ pub struct Summary {
     pub path_length_m: f64,
     pub geodesic_m: f64,
     pub out_of_bounds: usize,
+    /// The share of trials that ended in a fall (quadrupeds; 0 for wheels).
+    pub fall_rate: f64,
     /// Trials left out because no start and goal with a path for this robot were found.
     pub infeasible: usize,
     pub wall_s: f64,
@@ -70,6 +72,7 @@ impl Summary {
             path_length_m: mean(results.iter().map(|r| r.path_length as f64)),
             geodesic_m: mean(results.iter().map(|r| r.geodesic as f64)),
             out_of_bounds: results.iter().filter(|r| r.out_of_bounds).count(),
+            fall_rate: mean(results.iter().map(|r| r.fell as u8 as f64)),
             infeasible,
             wall_s,
         }
@@ -112,7 +115,8 @@ pub fn level_table(s: &Summary) -> String {
     out
 }
 
-/// The paper's Table I: a row per policy, SR (%) and SPL per robot.
+/// The paper's Table I: a row per policy, SR (%) and SPL per robot, and the fall rate (%)
+/// where a robot fell.
 pub fn table(results: &[Summary]) -> String {
     let mut robots: Vec<&str> = Vec::new();
     let mut policies: Vec<&str> = Vec::new();
@@ -124,13 +128,18 @@ pub fn table(results: &[Summary]) -> String {
             policies.push(&r.policy);
         }
     }
+    let falls = results.iter().any(|r| r.fall_rate > 0.0);
+    let width = if falls { 23 } else { 15 };
     let mut out = format!("{:<12}", "policy");
     for robot in &robots {
-        out += &format!(" | {:^15}", robot);
+        out += &format!(" | {:^width$}", robot);
     }
     out += &format!("\n{:<12}", "");
     for _ in &robots {
         out += &format!(" | {:>6} {:>8}", "SR %", "SPL");
+        if falls {
+            out += &format!(" {:>7}", "fall %");
+        }
     }
     out += "\n";
     for policy in &policies {
@@ -140,8 +149,13 @@ pub fn table(results: &[Summary]) -> String {
                 .iter()
                 .find(|r| r.policy == *policy && r.robot == *robot)
             {
-                Some(r) => out += &format!(" | {:>6.1} {:>8.3}", 100.0 * r.sr, r.spl),
-                None => out += &format!(" | {:>15}", "-"),
+                Some(r) => {
+                    out += &format!(" | {:>6.1} {:>8.3}", 100.0 * r.sr, r.spl);
+                    if falls {
+                        out += &format!(" {:>7.1}", 100.0 * r.fall_rate);
+                    }
+                }
+                None => out += &format!(" | {:>width$}", "-"),
             }
         }
         out += "\n";

@@ -1,16 +1,75 @@
-//! Running one robot's trials with a policy: all trials side by side in one `VecEnv`, each
-//! stepped until its time runs out, it leaves its layout, or it has settled at the goal.
+//! Running one robot's trials with a policy: all trials side by side in one env, each stepped
+//! until its time runs out, it leaves its layout, it falls, or it has settled at the goal.
+//! `drive` is that loop for any body behind `TrialEnv`: the wheeled `VecEnv`, or quadrupeds
+//! whose (v, ω) commands a locomotion policy walks (`legs::LeggedTrials`).
 
 use super::failure::{classify, Ending, Trace};
 use super::geodesic::FreeMap;
 use super::metrics::TrialResult;
 use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
+use crate::obs::SensorLayout;
 use crate::policy::{Embodiment, Policy, Truth};
 use crate::task::{at_rest, Outcome, SETTLE_STEPS};
 use crate::terrain::TerrainGrid;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
+
+/// N trial envs that take one command (v, ω) per env and write rows of `layout()`.
+pub trait TrialEnv {
+    fn layout(&self) -> &SensorLayout;
+    fn obs(&self) -> &[f32];
+    fn step(&mut self, commands: &[f32]);
+    /// How env `i`'s last step left its trial, and whether its body touched an obstacle.
+    fn status(&self, i: usize) -> (Outcome, bool);
+    /// Env `i`'s pose `(x, y, yaw)` in its subfield and base-frame velocity `(v_x, v_y, ω)`.
+    fn pose(&self, i: usize) -> (f32, f32, f32);
+    fn velocity(&self, i: usize) -> (f32, f32, f32);
+    /// Ends env `i`'s trial (it is no longer stepped).
+    fn finish(&mut self, i: usize);
+}
+
+impl TrialEnv for VecEnv {
+    fn layout(&self) -> &SensorLayout {
+        VecEnv::layout(self)
+    }
+
+    fn obs(&self) -> &[f32] {
+        VecEnv::obs(self)
+    }
+
+    fn step(&mut self, commands: &[f32]) {
+        VecEnv::step(self, commands)
+    }
+
+    fn status(&self, i: usize) -> (Outcome, bool) {
+        let info = self.infos()[i];
+        (info.outcome, info.collided)
+    }
+
+    fn pose(&self, i: usize) -> (f32, f32, f32) {
+        VecEnv::pose(self, i)
+    }
+
+    fn velocity(&self, i: usize) -> (f32, f32, f32) {
+        VecEnv::velocity(self, i)
+    }
+
+    fn finish(&mut self, i: usize) {
+        if !self.is_finished(i) {
+            VecEnv::finish(self, i)
+        }
+    }
+}
+
+/// One trial as `drive` runs it: where it starts and ends, and its result so far (trial,
+/// layout, level and geodesic filled in).
+#[derive(Clone, Debug)]
+pub struct TrialSetup {
+    pub start: (f32, f32),
+    pub goal: (f32, f32),
+    pub result: TrialResult,
+}
 
 /// Trials whose paths are kept for the plot: each robot's first this many.
 pub const PLOTTED: usize = 3;
@@ -26,7 +85,7 @@ pub struct Path {
     pub result: TrialResult,
 }
 
-/// Runs `trials` on `grid` with `policy`.
+/// Runs the wheeled `trials` on `grid` with `policy`.
 pub fn run(
     cfg: &WheelConfig,
     grid: Arc<TerrainGrid>,
@@ -43,30 +102,67 @@ pub fn run(
             ray_origin: (trials[i].camera.mount.x, trials[i].camera.mount.y),
         })
         .collect();
-    policy.reset(&robots, cfg.env.control_dt);
-    let tolerance = cfg.task.goal_tolerance;
-    let mut results: Vec<TrialResult> = (0..n)
-        .map(|i| {
-            let t = &trials[i];
+    let setups: Vec<TrialSetup> = trials
+        .iter()
+        .map(|t| {
             let field = &grid.subfields[t.subfield];
             let geodesic = FreeMap::new(&field.raster, t.body.radius())
                 .shortest_path(t.episode.start, t.episode.goal)
                 .expect("the protocol draws only goals with a path");
-            TrialResult {
-                trial: t.stream as usize,
-                layout: t.subfield,
-                level: field.level,
-                geodesic,
-                ..TrialResult::default()
+            TrialSetup {
+                start: t.episode.start,
+                goal: t.episode.goal,
+                result: TrialResult {
+                    trial: t.stream as usize,
+                    layout: t.subfield,
+                    level: field.level,
+                    geodesic,
+                    ..TrialResult::default()
+                },
             }
         })
         .collect();
+    let subfields: Vec<usize> = trials.iter().map(|t| t.subfield).collect();
+    let scene = Scene {
+        setups: &setups,
+        robots: &robots,
+        control_dt: cfg.env.control_dt,
+        tolerance: cfg.task.goal_tolerance,
+        truth: Some((&grid, &subfields)),
+    };
+    drive(&mut env, &scene, policy, progress)
+}
+
+/// What `drive` needs besides the envs: the trials, the robots as the policy sees them, the
+/// control step, the goal tolerance, and for a policy that reads it the true map (the wheeled
+/// layouts and each trial's subfield).
+pub struct Scene<'a> {
+    pub setups: &'a [TrialSetup],
+    pub robots: &'a [Embodiment],
+    pub control_dt: f32,
+    pub tolerance: f32,
+    pub truth: Option<(&'a TerrainGrid, &'a [usize])>,
+}
+
+/// Steps every trial of `env` with `policy` until each has ended: by time-out, leaving its
+/// layout, a fall, or resting at the goal for `SETTLE_STEPS`.
+pub fn drive(
+    env: &mut impl TrialEnv,
+    scene: &Scene,
+    policy: &mut dyn Policy,
+    progress: &ProgressBar,
+) -> (Vec<TrialResult>, Vec<Path>) {
+    let setups = scene.setups;
+    let n = setups.len();
+    policy.reset(scene.robots, scene.control_dt);
+    let tolerance = scene.tolerance;
+    let mut results: Vec<TrialResult> = setups.iter().map(|s| s.result.clone()).collect();
     let mut paths: Vec<Path> = (0..n.min(PLOTTED))
         .map(|i| Path {
             trial: i,
-            points: vec![trials[i].episode.start],
+            points: vec![setups[i].start],
             collisions: Vec::new(),
-            goal: trials[i].episode.goal,
+            goal: setups[i].goal,
             result: TrialResult::default(),
         })
         .collect();
@@ -74,15 +170,14 @@ pub fn run(
     let mut live = vec![true; n];
     let mut last = (0..n).map(|i| env.pose(i)).collect::<Vec<_>>();
     let mut touching = vec![false; n];
-    let mut traces = vec![Trace::new(cfg.env.control_dt); n];
+    let mut traces = vec![Trace::new(scene.control_dt); n];
     let mut actions = vec![0.0f32; 2 * n];
-    let subfields: Vec<usize> = trials.iter().map(|t| t.subfield).collect();
-    let goals: Vec<(f32, f32)> = trials.iter().map(|t| t.episode.goal).collect();
+    let goals: Vec<(f32, f32)> = setups.iter().map(|s| s.goal).collect();
     while live.iter().any(|&l| l) {
-        if policy.reads_truth() {
+        if let (true, Some((terrain, subfields))) = (policy.reads_truth(), scene.truth) {
             policy.see(&Truth {
-                terrain: &grid,
-                subfields: &subfields,
+                terrain,
+                subfields,
                 goals: &goals,
                 poses: &last,
             });
@@ -93,25 +188,26 @@ pub fn run(
             if !live[i] {
                 continue;
             }
-            let info = env.infos()[i];
+            let (outcome, collided) = env.status(i);
             let pose = env.pose(i);
             let r = &mut results[i];
             r.steps += 1;
             r.path_length += (pose.0 - last[i].0).hypot(pose.1 - last[i].1);
             last[i] = pose;
             let path = paths.iter_mut().find(|p| p.trial == i);
-            if info.collided {
+            if collided {
                 r.collision_steps += 1;
                 r.collisions += !touching[i] as u32;
             }
-            let began = info.collided && !touching[i];
-            touching[i] = info.collided;
-            let distance = env.episode(i).distance_to_goal((pose.0, pose.1));
+            let began = collided && !touching[i];
+            touching[i] = collided;
+            let goal = setups[i].goal;
+            let distance = (goal.0 - pose.0).hypot(goal.1 - pose.1);
             if distance <= tolerance && r.time_to_goal.is_none() {
-                r.time_to_goal = Some(r.steps as f32 * cfg.env.control_dt);
+                r.time_to_goal = Some(r.steps as f32 * scene.control_dt);
             }
             let (v, _, w) = env.velocity(i);
-            traces[i].record(pose, v, w, info.collided);
+            traces[i].record(pose, v, w, collided);
             settled[i] = if at_rest(distance, v, w, tolerance) {
                 settled[i] + 1
             } else {
@@ -125,24 +221,24 @@ pub fn run(
                     p.collisions.push((pose.0, pose.1));
                 }
             }
-            let ended = info.outcome != Outcome::Running || settled[i] >= SETTLE_STEPS;
+            let ended = outcome != Outcome::Running || settled[i] >= SETTLE_STEPS;
             if ended {
-                r.out_of_bounds = info.outcome == Outcome::OutOfBounds;
+                r.out_of_bounds = outcome == Outcome::OutOfBounds;
+                r.fell = outcome == Outcome::Fell;
                 r.final_distance = distance;
-                r.success = !r.out_of_bounds && distance <= tolerance;
+                r.success = !r.out_of_bounds && !r.fell && distance <= tolerance;
                 r.rested = settled[i] >= SETTLE_STEPS;
                 r.class = classify(
                     Ending {
                         out_of_bounds: r.out_of_bounds,
+                        fell: r.fell,
                         success: r.success,
                         rested: r.rested,
                         reached: r.time_to_goal.is_some(),
                     },
                     &traces[i],
                 );
-                if !env.is_finished(i) {
-                    env.finish(i);
-                }
+                env.finish(i);
                 live[i] = false;
                 progress.inc(1);
                 if let Some(p) = paths.iter_mut().find(|p| p.trial == i) {

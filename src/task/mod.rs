@@ -31,6 +31,8 @@ pub enum Outcome {
     TimeOut,
     /// The body left its subfield.
     OutOfBounds,
+    /// A quadruped fell: its base or a knee touched the ground, or its base tilted past 60°.
+    Fell,
     /// Training only: the body rested at the goal for `SETTLE_STEPS`, which ends the episode as
     /// it ends an evaluation trial.
     Settled,

@@ -222,6 +222,41 @@ impl HardGrid {
         }
     }
 
+    /// The held-out layouts of the quadrupeds' evaluation (the paper's protocol for legs):
+    /// even layouts are obstacle fields on rough ground, odd ones the hard terrains in turn
+    /// (stairs up, stairs down, blocks, rough ground); levels spread evenly over the layouts,
+    /// each from a held-out seed (disjoint from training's).
+    pub fn held_out_legs(
+        t: &TerrainConfig,
+        h: &HardTerrainConfig,
+        layouts: usize,
+        seed: u64,
+    ) -> Self {
+        const HARD: [TerrainKind; 4] = [
+            TerrainKind::StairsUp,
+            TerrainKind::StairsDown,
+            TerrainKind::Blocks,
+            TerrainKind::Rough,
+        ];
+        let fields = (0..layouts)
+            .into_par_iter()
+            .map(|k| {
+                let kind = if k % 2 == 0 {
+                    TerrainKind::RoughObstacles
+                } else {
+                    HARD[(k / 2) % HARD.len()]
+                };
+                let level = k * t.rows / layouts;
+                HardField::generate(t, h, kind, level, layout_seed(seed, k, true))
+            })
+            .collect();
+        HardGrid {
+            rows: 1,
+            cols: layouts,
+            fields,
+        }
+    }
+
     /// One field of `kind` per level (for previews and benchmarks).
     pub fn of_kind(t: &TerrainConfig, h: &HardTerrainConfig, kind: TerrainKind) -> Self {
         let fields = (0..t.rows)

@@ -1,0 +1,365 @@
+//! The quadrupeds' evaluation (the paper's protocol for legs, §VI-A): 100 held-out layouts,
+//! half obstacle fields on rough ground and half hard terrains (stairs up and down, blocks,
+//! rough ground), a start on the central platform, a goal 1.5–6 m away with a path, success
+//! within the goal tolerance at the end of 1500 control steps, and a fall (base or knee on
+//! the ground, or the base tilted past 60°) ending the trial as a failure.
+//!
+//! A navigation policy here commands (v, ω), as on wheels; `LeggedTrials` walks each command
+//! with the locomotion policy of the body's size class (v_x = v, v_y = 0, ω_z = ω), which is
+//! the structure of the paper's modular baselines (a planner over a learned gait). Rays start
+//! at each robot's camera; only placed obstacles block them and the planners' maps: stairs,
+//! blocks and rough ground, which the size classes are trained to walk over, do not.
+
+use super::geodesic::FreeMap;
+use super::metrics::TrialResult;
+use super::protocol::Protocol;
+use super::report::Summary;
+use super::run::{drive, progress_bar, Scene, TrialEnv, TrialSetup};
+use crate::config::{QuadrupedConfig, SizeClass, TaskConfig};
+use crate::embodiment::{
+    sample_quadruped, uniform, LegLayout, QuadrupedBody, WheeledBody, WheeledShape, JOINTS,
+};
+use crate::env::{QuadStart, QuadrupedEnv};
+use crate::error::{Error, Result};
+use crate::obs::SensorLayout;
+use crate::policy::{Embodiment, LocoPolicy, Policy};
+use crate::task::Outcome;
+use crate::terrain::{layout_seed, HardGrid};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rapier3d::prelude::Vector;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The accelerations DWA's window assumes for a walking body, m/s² and rad/s².
+const WALK_ACC: (f32, f32) = (1.0, 2.0);
+
+/// The quadruped a set of trials runs.
+#[derive(Clone, Debug)]
+pub enum LegRobot {
+    Named(Arc<QuadrupedBody>),
+    /// A fresh body of the size class per trial, from held-out seeds.
+    Random(SizeClass),
+}
+
+/// The footprint and limits a (v, ω) planner plans a quadruped with: a box over its base and
+/// its feet in the default pose, the locomotion policy's top forward speed and yaw rate.
+pub fn planning_body(body: &QuadrupedBody, limits: (f32, f32)) -> WheeledBody {
+    let feet = body.feet(&body.default_pose);
+    let reach = |f: fn(&Vector) -> f32, half: f32| {
+        feet.iter()
+            .map(|p| f(p).abs() + body.foot_radius)
+            .fold(half, f32::max)
+    };
+    let length = 2.0 * reach(|p| p.x, 0.5 * body.base_size.x);
+    let width = 2.0 * reach(|p| p.y, 0.5 * body.base_size.y);
+    WheeledBody::new(
+        WheeledShape::Box,
+        body.mass(),
+        length,
+        width,
+        body.standing_height() + 0.5 * body.base_size.z,
+        limits.0,
+        limits.1,
+        WALK_ACC.0,
+        WALK_ACC.1,
+    )
+}
+
+/// The (v, ω) a locomotion policy was trained to follow at most.
+fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
+    let c = &loco.meta.config.command;
+    (c.lin_vel_x[1], c.ang_vel_z[1])
+}
+
+/// The simulation trials run under: the locomotion policy's, with nominal dynamics (friction
+/// 1, no added mass, gains as built, no delay, no pushes) and episodes of `max_steps`.
+pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
+    let mut c = loco.meta.config.sim.clone();
+    c.env.episode_s = protocol.max_steps as f32 * c.env.control_dt;
+    c.env.seed = layout_seed(protocol.seed, usize::MAX, true);
+    let d = &mut c.domain_rand;
+    d.friction = [1.0, 1.0];
+    d.added_mass = [0.0, 0.0];
+    d.gain_factor = [1.0, 1.0];
+    d.action_delay_steps = [0, 0];
+    d.push_velocity = 0.0;
+    c
+}
+
+/// Quadruped trials behind the (v, ω) interface of `TrialEnv`: the envs with their rays, the
+/// locomotion policy that walks the commands, and the navigation rows (`SensorLayout` with
+/// no height scan) that the policy reads.
+pub struct LeggedTrials<'a> {
+    env: QuadrupedEnv,
+    loco: &'a mut LocoPolicy,
+    layout: SensorLayout,
+    rows: Vec<f32>,
+    goals: Vec<(f32, f32)>,
+    v_refs: Vec<f32>,
+    steps: u32,
+    max_steps: u32,
+    limits: (f32, f32),
+    status: Vec<(Outcome, bool)>,
+    joints: Vec<f32>,
+}
+
+impl<'a> LeggedTrials<'a> {
+    pub fn new(
+        env: QuadrupedEnv,
+        loco: &'a mut LocoPolicy,
+        goals: Vec<(f32, f32)>,
+        v_refs: Vec<f32>,
+        max_steps: u32,
+    ) -> Self {
+        let n = env.num_envs();
+        let layout = SensorLayout::wheeled(0);
+        let limits = command_limits(loco);
+        let mut t = LeggedTrials {
+            rows: vec![0.0; n * layout.len],
+            layout,
+            env,
+            loco,
+            goals,
+            v_refs,
+            steps: 0,
+            max_steps,
+            limits,
+            status: vec![(Outcome::Running, false); n],
+            joints: vec![0.0; n * JOINTS],
+        };
+        t.write_rows();
+        t
+    }
+
+    /// The navigation rows from the envs' state: (v, ω), the goal in the base frame, the
+    /// reference speed, the time left and the rays.
+    fn write_rows(&mut self) {
+        let (l, q) = (&self.layout, self.env.layout());
+        let obs = self.env.obs();
+        for i in 0..self.env.num_envs() {
+            let (x, y, yaw) = self.pose(i);
+            let (v, _, w) = self.velocity(i);
+            let row = &mut self.rows[i * l.len..(i + 1) * l.len];
+            row[l.proprio.start] = v;
+            row[l.proprio.start + 1] = w;
+            let (dx, dy) = (self.goals[i].0 - x, self.goals[i].1 - y);
+            let (s, c) = yaw.sin_cos();
+            row[l.goal.start] = c * dx + s * dy;
+            row[l.goal.start + 1] = -s * dx + c * dy;
+            row[l.v_ref] = self.v_refs[i];
+            row[l.time_left] = 1.0 - self.steps as f32 / self.max_steps as f32;
+            row[l.rays.clone()].copy_from_slice(&obs[i * q.len..(i + 1) * q.len][q.rays.clone()]);
+        }
+    }
+}
+
+impl TrialEnv for LeggedTrials<'_> {
+    fn layout(&self) -> &SensorLayout {
+        &self.layout
+    }
+
+    fn obs(&self) -> &[f32] {
+        &self.rows
+    }
+
+    fn step(&mut self, commands: &[f32]) {
+        let (max_v, max_w) = self.limits;
+        for (i, c) in commands.chunks_exact(2).enumerate() {
+            let v = c[0].clamp(-max_v, max_v);
+            self.env.set_command(i, [v, 0.0, c[1].clamp(-max_w, max_w)]);
+        }
+        let layout = self.env.layout().clone();
+        self.loco.act(&layout, self.env.obs(), &mut self.joints);
+        self.env.step(&self.joints);
+        self.steps += 1;
+        for (s, info) in self.status.iter_mut().zip(self.env.infos()) {
+            let outcome = if info.fell || info.blew_up {
+                Outcome::Fell
+            } else if info.out_of_bounds {
+                Outcome::OutOfBounds
+            } else if info.time_out {
+                Outcome::TimeOut
+            } else {
+                Outcome::Running
+            };
+            *s = (outcome, info.collided);
+        }
+        self.write_rows();
+    }
+
+    fn status(&self, i: usize) -> (Outcome, bool) {
+        self.status[i]
+    }
+
+    fn pose(&self, i: usize) -> (f32, f32, f32) {
+        let p = self.env.sim(i).base_pose();
+        let forward = p.rotation * Vector::X;
+        (p.translation.x, p.translation.y, forward.y.atan2(forward.x))
+    }
+
+    fn velocity(&self, i: usize) -> (f32, f32, f32) {
+        let sim = self.env.sim(i);
+        let p = sim.base_pose();
+        let (v, w) = sim.base_velocity();
+        let b = p.rotation.inverse() * v;
+        (b.x, b.y, w.z)
+    }
+
+    fn finish(&mut self, i: usize) {
+        self.env.finish(i);
+    }
+}
+
+/// One robot's trials: starts, goals with their geodesics, reference speeds; and the count of
+/// trials left out for want of a goal with a path.
+struct Drawn {
+    starts: Vec<QuadStart>,
+    setups: Vec<TrialSetup>,
+    v_refs: Vec<f32>,
+    infeasible: usize,
+}
+
+/// Trial `t` runs on layout `t mod layouts` from stream `t` of the held-out seed: a start on
+/// the central platform, a random heading, a goal at a distance from `task.goal_distance`
+/// whose geodesic (on the obstacles, inflated by the planning footprint) exists.
+fn draw_trials(
+    protocol: &Protocol,
+    task: &TaskConfig,
+    sim: &QuadrupedConfig,
+    grid: &HardGrid,
+    robot: &LegRobot,
+    limits: (f32, f32),
+) -> Drawn {
+    let mut d = Drawn {
+        starts: Vec::new(),
+        setups: Vec::new(),
+        v_refs: Vec::new(),
+        infeasible: 0,
+    };
+    for t in 0..protocol.trials {
+        let mut rng = ChaCha8Rng::seed_from_u64(layout_seed(protocol.seed, 0, true));
+        rng.set_stream(t as u64);
+        let body = match robot {
+            LegRobot::Named(b) => b.clone(),
+            LegRobot::Random(class) => {
+                let ranges = match class {
+                    SizeClass::Small => &sim.small,
+                    SizeClass::Large => &sim.large,
+                };
+                let layout = [LegLayout::Fe, LegLayout::Febk][t % 2];
+                Arc::new(loop {
+                    if let Ok(b) = sample_quadruped(ranges, layout, &mut rng) {
+                        break b;
+                    }
+                })
+            }
+        };
+        let layout = t % grid.fields.len();
+        let field = &grid.fields[layout];
+        let size = field.raster.size();
+        let radius = planning_body(&body, limits).radius();
+        let free = FreeMap::new(&field.raster, radius).off_edges(sim.terrain.clearance + radius);
+        let c = 0.5 * size;
+        let r = 0.5 * sim.hard_terrain.platform * rng.random::<f32>().sqrt();
+        let a = rng.random_range(0.0..std::f32::consts::TAU);
+        let start = (c + r * a.cos(), c + r * a.sin());
+        let drawn = (0..64).find_map(|_| {
+            let dist = uniform(&mut rng, task.goal_distance);
+            let b = rng.random_range(0.0..std::f32::consts::TAU);
+            let goal = (start.0 + dist * b.cos(), start.1 + dist * b.sin());
+            free.shortest_path(start, goal).map(|l| (goal, l))
+        });
+        let Some((goal, geodesic)) = drawn else {
+            d.infeasible += 1;
+            continue;
+        };
+        let yaw = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
+        d.v_refs
+            .push(uniform(&mut rng, task.ref_speed).min(limits.0));
+        d.starts.push(QuadStart {
+            body,
+            field: layout,
+            pose: (start.0, start.1, yaw),
+            stream: t as u64,
+        });
+        d.setups.push(TrialSetup {
+            start,
+            goal,
+            result: TrialResult {
+                trial: t,
+                layout,
+                level: field.level,
+                geodesic,
+                ..TrialResult::default()
+            },
+        });
+    }
+    d
+}
+
+/// Evaluates `policy` on each quadruped of `robots` under `protocol` (goals, reference speeds
+/// and tolerance from `task`), its commands walked by the locomotion policy of the robot's
+/// size class from `locos`.
+pub fn evaluate_legs(
+    task: &TaskConfig,
+    protocol: &Protocol,
+    robots: &[(String, LegRobot)],
+    policy: &mut dyn Policy,
+    locos: &mut [LocoPolicy],
+) -> Result<Vec<Summary>> {
+    let mut summaries = Vec::new();
+    for (name, robot) in robots {
+        let t0 = Instant::now();
+        let class = match robot {
+            LegRobot::Named(b) => super::size_class(b),
+            LegRobot::Random(c) => *c,
+        };
+        let loco = locos
+            .iter_mut()
+            .find(|l| l.class() == class)
+            .ok_or_else(|| Error::Robot {
+                source_name: format!("--robot {name}"),
+                message: format!("no locomotion policy of the {class:?} class was loaded"),
+            })?;
+        let sim = trial_config(loco, protocol);
+        let grid = Arc::new(HardGrid::held_out_legs(
+            &sim.terrain,
+            &sim.hard_terrain,
+            protocol.layouts,
+            protocol.seed,
+        ));
+        let limits = command_limits(loco);
+        let drawn = draw_trials(protocol, task, &sim, &grid, robot, limits);
+        let robots_seen: Vec<Embodiment> = drawn
+            .starts
+            .iter()
+            .map(|s| Embodiment {
+                body: planning_body(&s.body, limits),
+                ray_origin: (s.body.camera.x, s.body.camera.y),
+            })
+            .collect();
+        let env = QuadrupedEnv::trials(&sim, grid.clone(), &drawn.starts, true)?;
+        let goals = drawn.setups.iter().map(|s| s.goal).collect();
+        let mut trials = LeggedTrials::new(env, loco, goals, drawn.v_refs, protocol.max_steps);
+        let bar = progress_bar(drawn.setups.len());
+        bar.set_prefix(name.clone());
+        let scene = Scene {
+            setups: &drawn.setups,
+            robots: &robots_seen,
+            control_dt: sim.env.control_dt,
+            tolerance: task.goal_tolerance,
+            truth: None,
+        };
+        let (results, _) = drive(&mut trials, &scene, policy, &bar);
+        bar.finish_and_clear();
+        summaries.push(Summary::new(
+            &policy.name(),
+            name,
+            &results,
+            drawn.infeasible,
+            t0.elapsed().as_secs_f64(),
+        ));
+    }
+    Ok(summaries)
+}
