@@ -6,7 +6,9 @@ use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use xnav::config::{DwaConfig, InferenceMode, SizeClass, WheelConfig};
-use xnav::embodiment::{from_urdf, named, named_quadruped, quadruped_names, RANDOM_WHEELED};
+use xnav::embodiment::{
+    from_urdf, named, named_quadruped, quadruped_from_files, quadruped_names, RANDOM_WHEELED,
+};
 use xnav::env::RaySource;
 use xnav::eval::{
     evaluate, evaluate_legs, level_table, size_class, table, CameraChoice, LegRobot, Oracle,
@@ -32,10 +34,13 @@ pub struct Args {
     /// terrains) with `--policy dwa` walked by the locomotion policy of their size class.
     #[arg(long, value_delimiter = ',', default_value = "jackal")]
     robot: Vec<String>,
-    /// Evaluate a differential-drive robot described by this URDF instead of named robots.
+    /// Evaluate a robot described by this URDF instead of named robots: a differential-drive
+    /// robot, or a 12-joint quadruped when its `--robot-config` is a quadruped's sidecar (the
+    /// schema of assets/robots/go2.toml, with a leg `layout`).
     #[arg(long, value_name = "URDF", conflicts_with = "robot")]
     urdf: Option<PathBuf>,
-    /// The URDF robot's limits and camera mount (the schema of assets/robots/*.toml).
+    /// The URDF robot's limits and camera mount (the schema of assets/robots/jackal.toml), or a
+    /// quadruped's layout, default pose, gains and camera (assets/robots/go2.toml).
     #[arg(long, value_name = "TOML", requires = "urdf")]
     robot_config: Option<PathBuf>,
     /// Policies, comma-separated: `xnav` (the shipped Nav-ACT, distilled here and compiled in),
@@ -108,8 +113,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut legs: Vec<(String, LegRobot)> = Vec::new();
     match &args.urdf {
         Some(path) => {
-            let r = from_urdf(path, args.robot_config.as_deref())?;
-            robots.push((r.name.clone(), RobotChoice::Named(r)));
+            let quadruped = match args.robot_config.as_deref() {
+                Some(sidecar) => quadruped_from_files(path, sidecar)?,
+                None => None,
+            };
+            if let Some(body) = quadruped {
+                legs.push((body.name.clone(), LegRobot::Named(Arc::new(body))));
+            } else {
+                let r = from_urdf(path, args.robot_config.as_deref())?;
+                robots.push((r.name.clone(), RobotChoice::Named(r)));
+            }
         }
         None => {
             for name in &args.robot {

@@ -10,8 +10,8 @@ mod wheeled;
 
 pub use genloco::sample as sample_quadruped;
 pub use named::{
-    from_urdf, named, named_quadruped, names, quadruped_names, NamedQuadruped, NamedRobot,
-    RANDOM_WHEELED,
+    from_urdf, named, named_quadruped, names, quadruped_from_files, quadruped_names,
+    NamedQuadruped, NamedRobot, RANDOM_WHEELED,
 };
 pub use quadruped::{
     is_front, side, stance_angles, Inertial, Leg, LegLayout, QuadrupedBody, JOINTS, LEGS,

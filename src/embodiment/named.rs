@@ -91,6 +91,24 @@ pub fn named_quadruped(name: &str) -> Result<NamedQuadruped> {
     })
 }
 
+/// A quadruped from a user's URDF and its sidecar (the schema of `assets/robots/go2.toml`),
+/// or `None` when the sidecar is not a quadruped's (it names no leg `layout`).
+pub fn quadruped_from_files(urdf: &Path, sidecar: &Path) -> Result<Option<QuadrupedBody>> {
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| Error::Robot {
+            source_name: p.display().to_string(),
+            message: format!("cannot read the file: {e}"),
+        })
+    };
+    let table: Option<toml::Table> = toml::from_str(&read(sidecar)?).ok();
+    if !table.is_some_and(|t| t.contains_key("layout")) {
+        return Ok(None);
+    }
+    let config: QuadrupedSidecar = crate::config::load(sidecar)?;
+    let source = urdf.display().to_string();
+    quadruped_from_urdf(&read(urdf)?, &source, &config).map(Some)
+}
+
 /// The names `--robot` takes.
 pub fn names() -> Vec<&'static str> {
     ROBOTS
