@@ -7,22 +7,60 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::fmt::Debug;
 
+/// An expert's observation layout: its row length and height scan.
+pub trait RowLayout:
+    Clone + Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync
+{
+    fn row_len(&self) -> usize;
+    fn scan_points(&self) -> usize;
+}
+
+impl RowLayout for super::ExpertLayout {
+    fn row_len(&self) -> usize {
+        self.len
+    }
+
+    fn scan_points(&self) -> usize {
+        self.height_scan.len()
+    }
+}
+
+impl RowLayout for super::QuadLayout {
+    fn row_len(&self) -> usize {
+        self.len
+    }
+
+    fn scan_points(&self) -> usize {
+        self.height_scan.len()
+    }
+}
+
 pub trait ExpertSpec:
     Clone + Debug + Serialize + DeserializeOwned + Validate + Send + Sync + 'static
 {
-    type Layout: Clone + Debug + PartialEq + Serialize + DeserializeOwned + Send + Sync;
+    type Layout: RowLayout;
     /// The format tag of the expert's checkpoint metadata.
     const FORMAT: &'static str;
     /// The size of the expert's action.
     const ACTIONS: usize;
     /// The expert's observation layout under this configuration.
     fn layout(&self) -> Self::Layout;
-    /// Values in one row of `layout`.
-    fn row_len(layout: &Self::Layout) -> usize;
     /// Its networks.
     fn net(&self) -> &NetConfig;
+
+    /// Values in one row of `layout`.
+    fn row_len(layout: &Self::Layout) -> usize {
+        layout.row_len()
+    }
+
     /// A one-line description of `layout` for messages.
-    fn describe(layout: &Self::Layout) -> String;
+    fn describe(l: &Self::Layout) -> String {
+        format!(
+            "{} values, a height scan of {}",
+            l.row_len(),
+            l.scan_points()
+        )
+    }
 }
 
 impl ExpertSpec for crate::config::WheelConfig {
@@ -34,16 +72,8 @@ impl ExpertSpec for crate::config::WheelConfig {
         super::ExpertLayout::of(self)
     }
 
-    fn row_len(layout: &Self::Layout) -> usize {
-        layout.len
-    }
-
     fn net(&self) -> &NetConfig {
         &self.policy
-    }
-
-    fn describe(l: &Self::Layout) -> String {
-        format!("{} values, a height scan of {}", l.len, l.height_scan.len())
     }
 }
 
@@ -57,15 +87,7 @@ impl ExpertSpec for crate::config::LocoConfig {
         super::QuadLayout::new(crate::sensors::HeightScan::new(scan).len(), false)
     }
 
-    fn row_len(layout: &Self::Layout) -> usize {
-        layout.len
-    }
-
     fn net(&self) -> &NetConfig {
         &self.policy
-    }
-
-    fn describe(l: &Self::Layout) -> String {
-        format!("{} values, a height scan of {}", l.len, l.height_scan.len())
     }
 }

@@ -12,8 +12,20 @@ pub trait TrainTask: ExpertSpec {
     fn training_env(&self) -> Result<Self::Env>;
     fn ppo(&self) -> &PpoConfig;
     fn run(&self) -> &TrainConfig;
+    /// The keys the command line overrides: the envs' count, their seed, and the run's.
+    fn run_keys(&mut self) -> (&mut usize, &mut u64, &mut TrainConfig);
+
     /// Overrides the envs' count and the seed of the envs and of the run (CLI flags).
-    fn override_run(&mut self, num_envs: Option<usize>, seed: Option<u64>);
+    fn override_run(&mut self, num_envs: Option<usize>, seed: Option<u64>) {
+        let (n, env_seed, train) = self.run_keys();
+        if let Some(k) = num_envs {
+            *n = k;
+        }
+        if let Some(s) = seed {
+            *env_seed = s;
+            train.seed = s;
+        }
+    }
 }
 
 impl TrainTask for LocoConfig {
@@ -31,13 +43,8 @@ impl TrainTask for LocoConfig {
         &self.train
     }
 
-    fn override_run(&mut self, num_envs: Option<usize>, seed: Option<u64>) {
-        if let Some(n) = num_envs {
-            self.sim.env.num_envs = n;
-        }
-        if let Some(s) = seed {
-            self.sim.env.seed = s;
-            self.train.seed = s;
-        }
+    fn run_keys(&mut self) -> (&mut usize, &mut u64, &mut TrainConfig) {
+        let e = &mut self.sim.env;
+        (&mut e.num_envs, &mut e.seed, &mut self.train)
     }
 }

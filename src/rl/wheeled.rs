@@ -56,14 +56,9 @@ impl TrainTask for WheelConfig {
         &self.train
     }
 
-    fn override_run(&mut self, num_envs: Option<usize>, seed: Option<u64>) {
-        if let Some(n) = num_envs {
-            self.env.num_envs = n;
-        }
-        if let Some(s) = seed {
-            self.env.seed = s;
-            self.train.seed = s;
-        }
+    fn run_keys(&mut self) -> (&mut usize, &mut u64, &mut TrainConfig) {
+        let e = &mut self.env;
+        (&mut e.num_envs, &mut e.seed, &mut self.train)
     }
 }
 
