@@ -187,12 +187,11 @@ impl QuadrupedEnv {
         let bodies = Bodies::Sampled(sim.ranges().clone(), sim.bodies.layouts.clone());
         let mut env = Self::build(sim, grid, bodies, false, Some(cfg.clone()))?;
         let ctx = &env.ctx;
-        let half = (ctx.cfg.episode_steps() / 2).max(1) as u32;
         env.slots
             .par_iter_mut()
             .zip(env.obs.par_chunks_mut(ctx.layout.len))
             .for_each(|(slot, row)| {
-                slot.steps = slot.rng.random_range(0..half);
+                slot.start_part_way(ctx);
                 slot.observe(ctx, row);
             });
         Ok(env)
@@ -469,6 +468,12 @@ impl Slot {
         }
     }
 
+    /// Moves the episode's clock to a random step of its first half.
+    fn start_part_way(&mut self, ctx: &Context) {
+        let half = (ctx.cfg.episode_steps() / 2).max(1) as u32;
+        self.steps = self.rng.random_range(0..half);
+    }
+
     /// A new episode with a fresh draw, on this env's level.
     fn reset(&mut self, ctx: &Context) {
         let (body, field, sim, features) = Self::draw(
@@ -732,12 +737,15 @@ impl TrainEnv for QuadrupedEnv {
         &self.transitions
     }
 
+    /// As a new training env would, the episode starts part-way through its time, so that
+    /// a resumed run's envs do not all end their episodes together.
     fn place_on_level(&mut self, i: usize, level: usize) {
         let ctx = &self.ctx;
         let n = ctx.layout.len;
         let slot = &mut self.slots[i];
         slot.level = level.min(ctx.grid.rows - 1);
         slot.reset(ctx);
+        slot.start_part_way(ctx);
         slot.observe(ctx, &mut self.obs[i * n..(i + 1) * n]);
     }
 }
