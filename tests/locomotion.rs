@@ -78,9 +78,10 @@ fn one_trainer_runs_wheels_and_legs_and_resumes_both() {
     assert!(err.to_string().contains("iter_1"), "{err}");
 }
 
-/// Go2 standing still under a zero command stays up for 5 s and is paid for every step of it
-/// (tracking in full, all feet in stance); flailing at the action clip makes bodies fall, and
-/// each fall ends its episode as a failure.
+/// Sampled FE bodies standing still (zero actions) under a zero command and their nominal
+/// gains stay up for 5 s and are paid for every step of it (tracking in full, all feet in
+/// stance); flailing at the action clip makes bodies fall, and each fall ends its episode as
+/// a failure.
 #[test]
 fn standing_is_paid_and_falls_end_episodes_as_failures() {
     let mut cfg = tiny_loco();
@@ -89,6 +90,7 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
     cfg.command.lin_vel_y = [0.0, 0.0];
     cfg.command.ang_vel_z = [0.0, 0.0];
     cfg.sim.domain_rand.push_velocity = 0.0;
+    cfg.sim.domain_rand.gain_factor = [1.0, 1.0];
     cfg.sim.hard_terrain.kinds = vec![TerrainKind::Flat];
     let mut env = QuadrupedEnv::training(&cfg).unwrap();
     let n = env.num_envs();
