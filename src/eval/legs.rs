@@ -169,8 +169,8 @@ impl TrialEnv for LeggedTrials<'_> {
             let v = c[0].clamp(-max_v, max_v);
             self.env.set_command(i, [v, 0.0, c[1].clamp(-max_w, max_w)]);
         }
-        let layout = self.env.layout().clone();
-        self.loco.act(&layout, self.env.obs(), &mut self.joints);
+        self.loco
+            .act(self.env.layout(), self.env.obs(), &mut self.joints);
         self.env.step(&self.joints);
         self.steps += 1;
         for (s, info) in self.status.iter_mut().zip(self.env.infos()) {

@@ -92,8 +92,7 @@ pub fn track(
     let mut ended = vec![false; n];
     let mut sum = vec![(0.0f32, 0.0f32); n];
     for step in 0..steps {
-        let layout = env.layout().clone();
-        policy.act(&layout, env.obs(), &mut actions);
+        policy.act(env.layout(), env.obs(), &mut actions);
         env.step(&actions);
         for i in 0..n {
             let info = env.infos()[i];
