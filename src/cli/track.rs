@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=65536))]
     episodes: u32,
     /// The range of forward commands, m/s: MIN,MAX.
-    #[arg(long, value_delimiter = ',', num_args = 2, default_values_t = [0.3, 1.0])]
+    #[arg(long, value_delimiter = ',', default_values_t = [0.3, 1.0])]
     speed: Vec<f32>,
     /// Seconds to reach the command, then seconds measured.
     #[arg(long, default_value_t = 1.0)]
@@ -46,11 +46,21 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let [lo, hi] = [args.speed[0], args.speed[1]];
+    let [lo, hi] = match args.speed[..] {
+        [lo, hi] => [lo, hi],
+        _ => [f32::NAN; 2],
+    };
     if !(lo > 0.0 && lo <= hi && hi <= 5.0) {
         return Err(xnav::Error::Flag {
-            flag: format!("--speed {lo},{hi}"),
-            message: "expected 0 < MIN <= MAX <= 5 m/s".into(),
+            flag: format!(
+                "--speed {}",
+                args.speed
+                    .iter()
+                    .map(f32::to_string)
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ),
+            message: "expected MIN,MAX with 0 < MIN <= MAX <= 5 m/s".into(),
         }
         .into());
     }

@@ -69,6 +69,12 @@ pub struct QuadrupedRanges {
     pub torque: [f32; 3],
     pub velocity: [f32; 3],
     pub stance_depth: [f32; 2],
+    pub hip_abduction: [f32; 2],
+    pub base_com: [f32; 3],
+    pub base_inertia_factor: [f32; 2],
+    pub thigh_com: [f32; 2],
+    pub thigh_com_lateral: f32,
+    pub calf_com: [f32; 2],
     pub action_scale: f32,
 }
 
@@ -106,6 +112,19 @@ impl QuadrupedRanges {
             c.within(&format!("{key}.velocity[{i}]"), v, 0.1, 200.0);
         }
         c.range(&k("stance_depth"), self.stance_depth, 0.3, 0.98);
+        c.range(&k("hip_abduction"), self.hip_abduction, 0.0, 0.5);
+        for (i, &f) in self.base_com.iter().enumerate() {
+            c.within(&format!("{key}.base_com[{i}]"), f, 0.0, 0.5);
+        }
+        c.range(
+            &k("base_inertia_factor"),
+            self.base_inertia_factor,
+            0.1,
+            5.0,
+        );
+        c.range(&k("thigh_com"), self.thigh_com, 0.0, 1.0);
+        c.within(&k("thigh_com_lateral"), self.thigh_com_lateral, 0.0, 0.5);
+        c.range(&k("calf_com"), self.calf_com, 0.0, 1.0);
         c.within(&k("action_scale"), self.action_scale, 0.01, 2.0);
     }
 }
@@ -165,6 +184,18 @@ pub struct QuadDomainRand {
     pub push_velocity: f32,
     pub action_delay_steps: [usize; 2],
     pub gain_factor: [f32; 2],
+}
+
+impl QuadDomainRand {
+    /// The robot as built: nominal friction, mass, gains, no motor delay and no pushes. What
+    /// evaluation of a named or described robot uses; the ranges are for training.
+    pub fn nominal(&mut self) {
+        self.friction = [1.0, 1.0];
+        self.added_mass = [0.0, 0.0];
+        self.gain_factor = [1.0, 1.0];
+        self.action_delay_steps = [0, 0];
+        self.push_velocity = 0.0;
+    }
 }
 
 impl QuadrupedConfig {

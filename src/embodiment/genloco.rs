@@ -75,6 +75,15 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
     let (hx, hy, lat) = (r.hip[0] * s * f[0], r.hip[1] * s * f[1], r.lateral * s);
     let depth = uniform(rng, r.stance_depth) * (thigh + calf);
     let gain = uniform(rng, r.gain_factor);
+    let abduction = uniform(rng, r.hip_abduction);
+    let size = 2.0 * half;
+    let base_com = Vector::from(std::array::from_fn(|a| {
+        r.base_com[a] * size[a] * rng.random_range(-1.0f32..=1.0)
+    }));
+    let base_inertia = Vector::from([(); 3].map(|_| uniform(rng, r.base_inertia_factor)));
+    let thigh_along = uniform(rng, r.thigh_com);
+    let thigh_lateral = r.thigh_com_lateral * thigh * rng.random_range(-1.0f32..=1.0);
+    let calf_along = uniform(rng, r.calf_com);
 
     let legs: [Leg; LEGS] = std::array::from_fn(|i| {
         let (sx, sy) = (if is_front(i) { 1.0 } else { -1.0 }, side(i));
@@ -87,8 +96,9 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
             foot,
             links: [
                 Inertial::sphere(hip_m, 0.4 * lat.max(0.03)),
-                Inertial::rod(thigh_m, knee),
-                Inertial::rod(calf_m, foot),
+                Inertial::rod(thigh_m, knee)
+                    .with_com(thigh_along * knee + Vector::new(0.0, sy * thigh_lateral, 0.0)),
+                Inertial::rod(calf_m, foot).with_com(calf_along * foot),
             ],
         }
     });
@@ -97,7 +107,7 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
     for i in 0..LEGS {
         let k = layout.knee_sign(i);
         let (t, c) = stance_angles(thigh, calf, splay(layout, i) * (thigh + calf), depth, k);
-        default_pose[3 * i..3 * i + 3].copy_from_slice(&[0.0, t, c]);
+        default_pose[3 * i..3 * i + 3].copy_from_slice(&[side(i) * abduction, t, c]);
         let mirror = |[lo, hi]: [f32; 2]| if k > 0.0 { [lo, hi] } else { [-hi, -lo] };
         limits[3 * i] = [-HIP_LIMIT, HIP_LIMIT];
         limits[3 * i + 1] = mirror(THIGH_LIMITS);
@@ -119,8 +129,12 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
         name: "random-quadruped".into(),
         layout,
         base_center: Vector::ZERO,
-        base_size: 2.0 * half,
-        base: Inertial::cuboid(base_mass, 2.0 * half),
+        base_size: size,
+        base: Inertial {
+            com: base_com,
+            inertia: base_inertia * Inertial::cuboid(base_mass, size).inertia,
+            mass: base_mass,
+        },
         legs,
         foot_radius,
         limits,

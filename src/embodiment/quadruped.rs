@@ -78,6 +78,13 @@ impl Inertial {
         }
     }
 
+    /// The same mass and moments with the centre of mass at `com`: real links are not uniform
+    /// (A1's and Go2's thighs carry their mass within 15 % of the hip, ANYmal B's within 15 %
+    /// of the knee), and the generator draws where along the link it sits.
+    pub fn with_com(self, com: Vector) -> Self {
+        Inertial { com, ..self }
+    }
+
     /// Two parts as one: their total mass, joint centre of mass, and moments about it (the
     /// parallel-axis theorem on each part's diagonal).
     pub fn merged(self, other: Inertial) -> Inertial {

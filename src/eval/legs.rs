@@ -78,12 +78,7 @@ pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
     let mut c = loco.meta.config.sim.clone();
     c.env.episode_s = protocol.max_steps as f32 * c.env.control_dt;
     c.env.seed = layout_seed(protocol.seed, usize::MAX, true);
-    let d = &mut c.domain_rand;
-    d.friction = [1.0, 1.0];
-    d.added_mass = [0.0, 0.0];
-    d.gain_factor = [1.0, 1.0];
-    d.action_delay_steps = [0, 0];
-    d.push_velocity = 0.0;
+    c.domain_rand.nominal();
     c
 }
 

@@ -1,6 +1,6 @@
 //! `xnav track`: how closely a locomotion policy follows forward velocity commands, on flat or
-//! rough ground. Each episode a named body (with the policy's domain randomisation, pushes
-//! off) gets one forward command drawn uniformly from a speed range, stands up to it for
+//! rough ground. Each episode a named body (as built: nominal gains, friction and mass, no
+//! pushes) gets one forward command drawn uniformly from a speed range, stands up to it for
 //! `settle_s`, and is measured for `measure_s`: the relative error of its mean forward speed,
 //! and whether it fell (base or knee on the ground, or tilted past 60°) before the end.
 
@@ -65,7 +65,7 @@ pub fn track(
     let mut cfg = policy.meta.config.sim.clone();
     cfg.env.num_envs = spec.episodes;
     cfg.env.seed = spec.seed;
-    cfg.domain_rand.push_velocity = 0.0;
+    cfg.domain_rand.nominal();
     cfg.terrain.subfield_size = FIELD;
     // Rough ground: its easier half of levels (slopes up to about 0.6 rad); flat has one.
     cfg.terrain.initial_level_max = cfg.terrain.rows / 2 - 1;
