@@ -6,10 +6,10 @@ mod common;
 
 use rand::{Rng, SeedableRng};
 use std::sync::Arc;
-use xnav::config::{load, LocoConfig, QuadrupedConfig, TerrainKind, WheelConfig};
+use xnav::config::{load, LocoConfig, QuadrupedConfig, SizeClass, TerrainKind, WheelConfig};
 use xnav::embodiment::{named_quadruped, JOINTS};
 use xnav::env::{Bodies, QuadrupedEnv, TrainEnv};
-use xnav::rl::runner::{resume_trainer, save_checkpoint};
+use xnav::rl::runner::{resume_trainer, save_checkpoint, warm_trainer};
 use xnav::rl::Trainer;
 use xnav::terrain::HardGrid;
 
@@ -41,7 +41,7 @@ fn go2_env(kind: TerrainKind, n: usize) -> QuadrupedEnv {
 
 /// The same trainer, checkpoint and resume code runs a wheeled and a quadruped task: each
 /// iteration steps every env `steps_per_env` times, and a resumed quadruped run continues its
-/// count and its normaliser.
+/// count and its normaliser; a warm start takes its weights into a fresh run.
 #[test]
 fn one_trainer_runs_wheels_and_legs_and_resumes_both() {
     let loco = tiny_loco();
@@ -58,6 +58,14 @@ fn one_trainer_runs_wheels_and_legs_and_resumes_both() {
     assert_eq!(state.iteration, 2);
     assert_eq!(resumed.normalizer, legs.normalizer);
     assert_eq!(resumed.layout, legs.layout);
+    // A warm start takes the weights, and nothing else, into a fresh run of the other class.
+    let mut large = loco.clone();
+    large.sim.bodies.class = SizeClass::Large;
+    let warm = warm_trainer(&large, &weights).unwrap();
+    assert_eq!(warm.iteration, 0);
+    assert_ne!(legs.ppo.model.std(), vec![loco.policy.init_std; JOINTS]);
+    assert_eq!(warm.ppo.model.std(), legs.ppo.model.std());
+    assert_eq!(warm.normalizer.count, 0);
 
     let mut wheels = WheelConfig::shipped();
     wheels.env.num_envs = 4;

@@ -1,5 +1,5 @@
 //! `xnav train-expert --config configs/wheel.toml|configs/quad_loco_small.toml [--out runs/NAME]
-//! [--iterations N] [--num-envs N] [--seed S] [--resume CKPT|latest]`
+//! [--iterations N] [--num-envs N] [--seed S] [--resume CKPT|latest | --init CKPT]`
 
 use super::{config_or, ConfigArg};
 use std::path::PathBuf;
@@ -26,6 +26,11 @@ pub struct Args {
     /// newest complete checkpoint in the run folder (`--out`), passing over one that a kill tore.
     #[arg(long, value_name = "CKPT|latest")]
     resume: Option<PathBuf>,
+    /// Start a new run (iteration 0, fresh optimiser, curriculum and normaliser) from the weights
+    /// of another run's checkpoint that reads the same observation rows: a warm start, e.g. the
+    /// large-class locomotion policy from the small one.
+    #[arg(long, value_name = "CKPT", conflicts_with = "resume")]
+    init: Option<PathBuf>,
 }
 
 /// Trains the expert the configuration names: wheeled navigation (no `expert` key) or
@@ -47,6 +52,7 @@ fn run_task<C: TrainTask>(mut cfg: C, args: Args) -> anyhow::Result<()> {
         out: args.out.clone(),
         iterations: args.iterations.map_or(cfg.run().iterations, |n| n as usize),
         resume: args.resume,
+        init: args.init,
         progress: true,
     };
     let s = train(&cfg, &opts)?;

@@ -6,7 +6,9 @@ use super::trainer::{IterationStats, ResumeState, Trainer};
 use crate::error::{Error, Result};
 use crate::nn::{train_device, ActorCritic};
 use crate::policy::expert::ExpertMeta;
-use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
+use crate::run::checkpoint::{
+    load_json, load_model_state, load_state, save_json, save_state, save_weights,
+};
 use crate::run::{
     resumable, resume_path, run_job, Job, JobEnd, JobSpec, Panel, LEVEL_PANEL, SUCCESS_PANEL,
 };
@@ -55,6 +57,8 @@ pub struct RunOptions {
     pub iterations: usize,
     /// A checkpoint's `.safetensors` to continue from.
     pub resume: Option<PathBuf>,
+    /// A checkpoint's `.safetensors` whose weights a fresh run starts from (`Trainer::warm_start`).
+    pub init: Option<PathBuf>,
     pub progress: bool,
 }
 
@@ -141,7 +145,15 @@ impl<C: TrainTask> Job for Trainer<C> {
     }
 
     fn provenance(&self) -> serde_json::Value {
-        serde_json::json!({ "iterations": self.iteration, "env_steps": self.env_steps })
+        let warm = self
+            .warm_start
+            .as_ref()
+            .map(|(from, it)| serde_json::json!({ "from": from, "iteration": it }));
+        serde_json::json!({
+            "iterations": self.iteration,
+            "env_steps": self.env_steps,
+            "warm_start": warm,
+        })
     }
 }
 
@@ -153,18 +165,48 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
     meta.check(&meta_path)?;
     let state: ResumeState = load_json(&state_path)?;
     let mut trainer = Trainer::new(cfg)?;
+    same_layout(&meta, &trainer, weights)?;
+    let optim = burn::optim::AdamConfig::new().init();
+    let (model, optim) = load_state(blank_model(cfg, &trainer), optim, &stem)?;
+    trainer.restore(model, optim, meta, &state);
+    Ok((trainer, state))
+}
+
+/// A fresh run on `cfg` that starts from the weights of the checkpoint `weights` (its
+/// `.safetensors`), which must read the same observation rows.
+pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
+    let (stem, _) = resumable(weights)?;
+    let meta_path = stem.with_extension("json");
+    let meta: ExpertMeta<C> = load_json(&meta_path)?;
+    meta.check(&meta_path)?;
+    let mut trainer = Trainer::new(cfg)?;
+    same_layout(&meta, &trainer, weights)?;
+    let model = load_model_state(blank_model(cfg, &trainer), &stem)?;
+    trainer.warm_start(model, weights.display().to_string(), meta.iteration);
+    Ok(trainer)
+}
+
+fn same_layout<C: TrainTask>(
+    meta: &ExpertMeta<C>,
+    trainer: &Trainer<C>,
+    weights: &Path,
+) -> Result<()> {
     if meta.layout != trainer.layout {
         return Err(Error::config(
             weights,
             "its observation layout differs from this configuration's (height scan or sizes)",
         ));
     }
-    let dev = train_device();
-    let model = ActorCritic::new(C::row_len(&trainer.layout), C::ACTIONS, cfg.net(), &dev);
-    let optim = burn::optim::AdamConfig::new().init();
-    let (model, optim) = load_state(model, optim, &stem)?;
-    trainer.restore(model, optim, meta, &state);
-    Ok((trainer, state))
+    Ok(())
+}
+
+fn blank_model<C: TrainTask>(cfg: &C, trainer: &Trainer<C>) -> ActorCritic {
+    ActorCritic::new(
+        C::row_len(&trainer.layout),
+        C::ACTIONS,
+        cfg.net(),
+        &train_device(),
+    )
 }
 
 /// Runs PPO on `cfg` into `opts.out`.
@@ -174,7 +216,10 @@ pub fn train<C: TrainTask>(cfg: &C, opts: &RunOptions) -> Result<RunSummary> {
             let (t, s) = resume_trainer(cfg, &resume_path(ckpt, &opts.out)?)?;
             (t, Some(s.wall_s))
         }
-        None => (Trainer::new(cfg)?, None),
+        None => match &opts.init {
+            Some(init) => (warm_trainer(cfg, init)?, None),
+            None => (Trainer::new(cfg)?, None),
+        },
     };
     let spec = JobSpec {
         out: &opts.out,

@@ -62,6 +62,8 @@ pub struct Trainer<C: TrainTask> {
     levels: Vec<usize>,
     pub iteration: usize,
     pub env_steps: u64,
+    /// The checkpoint a warm-started run took its weights from, and that checkpoint's iteration.
+    pub warm_start: Option<(String, usize)>,
 }
 
 impl<C: TrainTask> Trainer<C> {
@@ -90,6 +92,7 @@ impl<C: TrainTask> Trainer<C> {
             levels,
             iteration: 0,
             env_steps: 0,
+            warm_start: None,
         })
     }
 
@@ -208,6 +211,14 @@ impl<C: TrainTask> Trainer<C> {
             levels: self.levels.clone(),
             rng_word_pos: self.rng.get_word_pos().to_string(),
         }
+    }
+
+    /// Starts from another run's weights (actor, critic and action noise) at iteration 0: a
+    /// fresh optimiser, schedule and curriculum, and a fresh normaliser, so that the inputs are
+    /// standardised over this run's bodies (a large class's masses are not a small one's).
+    pub fn warm_start(&mut self, model: ActorCritic, from: String, iteration: usize) {
+        self.ppo.model = model;
+        self.warm_start = Some((from, iteration));
     }
 
     /// Continues from a checkpoint: its weights, optimiser, normaliser, schedule, sampling

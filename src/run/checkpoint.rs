@@ -292,12 +292,17 @@ pub fn load_state<M: Module>(
     optim: ModuleOptimizer,
     stem: &Path,
 ) -> Result<(M, ModuleOptimizer)> {
-    let model_path = stem.with_extension("state.bpk");
-    let model = model
-        .try_load_file(&model_path)
-        .map_err(|e| Error::config(&model_path, format!("cannot resume from it: {e}")))?;
+    let model = load_model_state(model, stem)?;
     let optim_path = stem.with_extension("optim.bpk");
     let record = OptimizerRecord::load(&optim_path)
         .map_err(|e| Error::config(&optim_path, format!("cannot resume from it: {e}")))?;
     Ok((model, optim.load_record(record)))
+}
+
+/// Restores the model half of what `save_state` wrote (a warm start takes no optimiser).
+pub fn load_model_state<M: Module>(model: M, stem: &Path) -> Result<M> {
+    let model_path = stem.with_extension("state.bpk");
+    model
+        .try_load_file(&model_path)
+        .map_err(|e| Error::config(&model_path, format!("cannot load a model from it: {e}")))
 }
