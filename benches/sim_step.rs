@@ -61,7 +61,7 @@ fn quadruped_step(c: &mut Criterion, name: &str, kind: TerrainKind, sizes: &[usi
         let mut cfg = QuadrupedConfig::shipped();
         cfg.env.num_envs = n;
         let grid = Arc::new(HardGrid::of_kind(&cfg.terrain, &cfg.hard_terrain, kind));
-        let bodies = Bodies::Sampled(cfg.small.clone(), cfg.bodies.layouts.clone());
+        let bodies = Bodies::Sampled(Box::new(cfg.small.clone()), cfg.bodies.layouts.clone());
         let mut env =
             QuadrupedEnv::new(&cfg, grid, bodies, true).expect("the shipped ranges stand");
         let mut actions = vec![0.0; JOINTS * n];

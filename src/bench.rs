@@ -109,7 +109,7 @@ pub fn trot_actions(layout: &QuadLayout, obs: &[f32], actions: &mut [f32]) {
 pub fn quadruped_sim(cfg: &QuadrupedConfig, kind: TerrainKind, steps: usize) -> Result<SimBench> {
     let t0 = Instant::now();
     let grid = Arc::new(HardGrid::of_kind(&cfg.terrain, &cfg.hard_terrain, kind));
-    let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
+    let bodies = Bodies::Sampled(Box::new(cfg.ranges().clone()), cfg.bodies.layouts.clone());
     let mut env = QuadrupedEnv::new(cfg, grid, bodies, true)?;
     let build_s = t0.elapsed().as_secs_f64();
     let n = env.num_envs();

@@ -309,7 +309,7 @@ fn env(cfg: &QuadrupedConfig) -> QuadrupedEnv {
         &cfg.hard_terrain,
         TerrainKind::Rough,
     ));
-    let bodies = Bodies::Sampled(cfg.small.clone(), cfg.bodies.layouts.clone());
+    let bodies = Bodies::Sampled(Box::new(cfg.small.clone()), cfg.bodies.layouts.clone());
     QuadrupedEnv::new(cfg, grid, bodies, true).unwrap()
 }
 

@@ -40,7 +40,7 @@ const CONTACT_SLACK: f32 = 0.01;
 pub enum Bodies {
     /// A fresh body per episode from the size class's ranges, the layouts taken in turn by
     /// env index.
-    Sampled(QuadrupedRanges, Vec<LegLayout>),
+    Sampled(Box<QuadrupedRanges>, Vec<LegLayout>),
     /// One body for every env.
     Named(Arc<QuadrupedBody>),
 }
@@ -184,7 +184,7 @@ impl QuadrupedEnv {
     pub fn training(cfg: &LocoConfig) -> Result<Self> {
         let sim = &cfg.sim;
         let grid = Arc::new(HardGrid::generate(&sim.terrain, &sim.hard_terrain));
-        let bodies = Bodies::Sampled(sim.ranges().clone(), sim.bodies.layouts.clone());
+        let bodies = Bodies::Sampled(Box::new(sim.ranges().clone()), sim.bodies.layouts.clone());
         let mut env = Self::build(sim, grid, bodies, false, Some(cfg.clone()))?;
         let ctx = &env.ctx;
         env.slots

@@ -76,7 +76,7 @@ pub fn draw(cfg: &QuadrupedConfig, out: &Path) -> Result<()> {
         fields,
     });
     cfg.terrain.initial_level_max = kinds.len() - 1;
-    let bodies = Bodies::Sampled(cfg.ranges().clone(), cfg.bodies.layouts.clone());
+    let bodies = Bodies::Sampled(Box::new(cfg.ranges().clone()), cfg.bodies.layouts.clone());
     let env = QuadrupedEnv::new(&cfg, grid, bodies, true)?;
 
     let mut gallery: Vec<(String, QuadrupedBody)> = ["Go2", "A1", "ANYmal B"]
