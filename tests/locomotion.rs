@@ -186,3 +186,29 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
         evaluate_legs(&task, &protocol, &large, &mut dwa, &mut locos).expect_err("no large policy");
     assert!(err.to_string().contains("Large"), "{err}");
 }
+
+/// The shipped locomotion policies walk the named robots of their class as built: on flat
+/// ground, commanded 0.5 m/s forward, none falls within 6 s and the mean forward speed of
+/// the last 5 s is within 20 % of the command.
+#[test]
+fn the_shipped_locomotion_policies_walk_the_named_robots_at_half_a_metre_per_second() {
+    use xnav::eval::tracking::{track, TrackingSpec};
+    use xnav::policy::LocoPolicy;
+    let spec = TrackingSpec {
+        ground: TerrainKind::Flat,
+        episodes: 8,
+        speeds: [0.5, 0.5],
+        settle_s: 1.0,
+        measure_s: 5.0,
+        seed: 0,
+    };
+    for (class, robots) in [(SizeClass::Small, &["go2", "a1"][..])] {
+        let mut policy = LocoPolicy::shipped(class).unwrap();
+        for &name in robots {
+            let body = Arc::new(named_quadruped(name).unwrap().body);
+            let t = track(&mut policy, name, body, &spec).unwrap();
+            assert_eq!(t.falls, 0, "{name}: {t:?}");
+            assert!(t.mean_speed_error < 0.2, "{name}: {t:?}");
+        }
+    }
+}

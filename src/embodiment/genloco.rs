@@ -1,6 +1,8 @@
 //! The procedural quadruped generator (paper §IV-A2, after GenLoco's randomised A1): a global
 //! scale, per-axis base extents, calf length and thigh/calf ratio, link masses, then motors
-//! scaled with the body. Draws that cannot stand (`QuadrupedBody::standing_problem`) or fall
+//! scaled with the body. Beyond GenLoco it also draws what the real robots' URDFs differ in
+//! from boxes and rods: hip abduction in the default pose, the base's centre of mass and
+//! moments, and where along the thigh and calf their mass sits. Draws that cannot stand (`QuadrupedBody::standing_problem`) or fall
 //! outside the size class's total mass are redrawn.
 
 use super::quadruped::{
