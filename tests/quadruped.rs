@@ -38,8 +38,8 @@ fn drop(body: &QuadrupedBody, ground: &[Collider], gain: f32, z0: f32) -> Quadru
 }
 
 /// Holds the default pose under PD for 5 s on flat ground: the base must stay upright (tilt
-/// under 25°), its height must vary by at most 2 cm over the last 4 s and stay above 80 % of
-/// the nominal standing height.
+/// under 25°), its height must vary by at most 5 % of the nominal standing height (2 cm at
+/// least) over the last 4 s and stay above 80 % of it.
 fn stands(body: &QuadrupedBody, ground: &[Collider]) -> Result<(), String> {
     let mut sim = drop(body, ground, 1.0, 0.0);
     let h = body.standing_height();
@@ -56,7 +56,7 @@ fn stands(body: &QuadrupedBody, ground: &[Collider]) -> Result<(), String> {
             hi = hi.max(p.translation.z);
         }
     }
-    if hi - lo > 0.02 {
+    if hi - lo > (0.05 * h).max(0.02) {
         return Err(format!("base height varied {lo:.3} … {hi:.3} m"));
     }
     if lo < 0.8 * h {

@@ -57,6 +57,7 @@ pub struct QuadrupedRanges {
     pub base_half_extents: [f32; 3],
     pub base_extent_factor: [f32; 2],
     pub hip: [f32; 2],
+    pub hip_x_factor: [f32; 2],
     pub lateral: f32,
     pub calf: [f32; 2],
     pub thigh_ratio: [f32; 2],
@@ -94,6 +95,7 @@ impl QuadrupedRanges {
         c.range(&k("base_extent_factor"), self.base_extent_factor, 0.1, 5.0);
         c.within(&k("hip[0]"), self.hip[0], 0.02, 2.0);
         c.within(&k("hip[1]"), self.hip[1], 0.0, 1.0);
+        c.range(&k("hip_x_factor"), self.hip_x_factor, 0.3, 3.0);
         c.within(&k("lateral"), self.lateral, 0.0, 1.0);
         c.range(&k("calf"), self.calf, 0.03, 2.0);
         c.range(&k("thigh_ratio"), self.thigh_ratio, 0.3, 3.0);

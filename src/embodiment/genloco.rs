@@ -74,7 +74,8 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
         .masses
         .map(|m| m * uniform(rng, r.mass_factor) * s.powi(3));
     let foot_radius = r.foot_radius * s;
-    let (hx, hy, lat) = (r.hip[0] * s * f[0], r.hip[1] * s * f[1], r.lateral * s);
+    let hx = r.hip[0] * s * f[0] * uniform(rng, r.hip_x_factor);
+    let (hy, lat) = (r.hip[1] * s * f[1], r.lateral * s);
     let depth = uniform(rng, r.stance_depth) * (thigh + calf);
     let gain = uniform(rng, r.gain_factor);
     let abduction = uniform(rng, r.hip_abduction);

@@ -21,6 +21,10 @@ pub const SAG: f32 = 0.35;
 /// stances tip sideways under PD within 5 s.
 pub const MIN_WIDTH: f32 = 0.3;
 
+/// The shortest stance, as half its length over the standing height: Go2 and A1 stand at
+/// about 0.75; short-hipped bodies under 0.4 tip forward or back within 5 s.
+pub const MIN_LENGTH: f32 = 0.4;
+
 /// How the knees point (§IV-A2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -231,7 +235,8 @@ impl QuadrupedBody {
     /// - every default angle lies inside its limits;
     /// - the base clears the ground by 3 cm;
     /// - the feet surround the centre of mass, and the stance is at least `MIN_WIDTH` of the
-    ///   standing height wide on each side;
+    ///   standing height wide on each side and `MIN_LENGTH` of it long on each side of its
+    ///   middle;
     /// - with a quarter of the weight on each foot, the knee's static torque is at most half
     ///   its limit and the PD sag it causes, τ/Kp, at most `SAG` (`quasi_static_sag`).
     pub fn standing_problem(&self) -> Option<String> {
@@ -255,6 +260,12 @@ impl QuadrupedBody {
             return Some(format!(
                 "the centre of mass (x {:.3}) is not between the feet ({rear:.3} … {front:.3})",
                 com.x
+            ));
+        }
+        if 0.5 * (front - rear) < MIN_LENGTH * h {
+            return Some(format!(
+                "the stance is {:.3} m long for a {h:.3} m tall body: it would tip over",
+                front - rear
             ));
         }
         let half_width = feet.iter().map(|f| f.y.abs()).fold(f32::INFINITY, f32::min);
