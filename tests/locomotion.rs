@@ -202,7 +202,10 @@ fn the_shipped_locomotion_policies_walk_the_named_robots_at_half_a_metre_per_sec
         measure_s: 5.0,
         seed: 0,
     };
-    for (class, robots) in [(SizeClass::Small, &["go2", "a1"][..])] {
+    for (class, robots) in [
+        (SizeClass::Small, &["go2", "a1"][..]),
+        (SizeClass::Large, &["anymal_b"][..]),
+    ] {
         let mut policy = LocoPolicy::shipped(class).unwrap();
         for &name in robots {
             let body = Arc::new(named_quadruped(name).unwrap().body);
