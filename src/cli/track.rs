@@ -47,23 +47,22 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let [lo, hi] = match args.speed[..] {
-        [lo, hi] => [lo, hi],
-        _ => [f32::NAN; 2],
-    };
-    if !(lo > 0.0 && lo <= hi && hi <= 5.0) {
-        return Err(xnav::Error::Flag {
-            flag: format!(
-                "--speed {}",
-                args.speed
-                    .iter()
-                    .map(f32::to_string)
-                    .collect::<Vec<_>>()
-                    .join(",")
-            ),
-            message: "expected MIN,MAX with 0 < MIN <= MAX <= 5 m/s".into(),
+        [lo, hi] if lo > 0.0 && lo <= hi && hi <= 5.0 => [lo, hi],
+        _ => {
+            return Err(xnav::Error::Flag {
+                flag: format!(
+                    "--speed {}",
+                    args.speed
+                        .iter()
+                        .map(f32::to_string)
+                        .collect::<Vec<_>>()
+                        .join(",")
+                ),
+                message: "expected MIN,MAX with 0 < MIN <= MAX <= 5 m/s".into(),
+            }
+            .into())
         }
-        .into());
-    }
+    };
     for (key, v) in [("--settle", args.settle), ("--measure", args.measure)] {
         if !(0.0..=60.0).contains(&v) || (key == "--measure" && v < 0.1) {
             return Err(xnav::Error::Flag {

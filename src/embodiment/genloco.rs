@@ -2,8 +2,9 @@
 //! scale, per-axis base extents, calf length and thigh/calf ratio, link masses, then motors
 //! scaled with the body. Beyond GenLoco it also draws what the real robots' URDFs differ in
 //! from boxes and rods: hip abduction in the default pose, the base's centre of mass and
-//! moments, and where along the thigh and calf their mass sits. Draws that cannot stand (`QuadrupedBody::standing_problem`) or fall
-//! outside the size class's total mass are redrawn.
+//! moments, and where along the thigh and calf their mass sits. Draws that cannot stand
+//! (`QuadrupedBody::standing_problem`) or fall outside the size class's total mass are
+//! redrawn.
 
 use super::quadruped::{
     is_front, side, stance_angles, Inertial, Leg, LegLayout, QuadrupedBody, JOINTS, LEGS,
@@ -83,7 +84,7 @@ fn draw(r: &QuadrupedRanges, layout: LegLayout, rng: &mut impl Rng) -> Quadruped
     let base_com = Vector::from(std::array::from_fn(|a| {
         r.base_com[a] * size[a] * rng.random_range(-1.0f32..=1.0)
     }));
-    let base_inertia = Vector::from([(); 3].map(|_| uniform(rng, r.base_inertia_factor)));
+    let base_inertia = Vector::from(std::array::from_fn(|_| uniform(rng, r.base_inertia_factor)));
     let thigh_along = uniform(rng, r.thigh_com);
     let thigh_lateral = r.thigh_com_lateral * thigh * rng.random_range(-1.0f32..=1.0);
     let calf_along = uniform(rng, r.calf_com);

@@ -159,13 +159,8 @@ impl<C: TrainTask> Job for Trainer<C> {
 
 /// A trainer continuing from the checkpoint `weights` (its `.safetensors`).
 pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<C>, ResumeState)> {
-    let (stem, state_path) = resumable(weights)?;
-    let meta_path = stem.with_extension("json");
-    let meta: ExpertMeta<C> = load_json(&meta_path)?;
-    meta.check(&meta_path)?;
+    let (stem, state_path, meta, mut trainer) = trainer_for(cfg, weights)?;
     let state: ResumeState = load_json(&state_path)?;
-    let mut trainer = Trainer::new(cfg)?;
-    same_layout(&meta, &trainer, weights)?;
     let optim = burn::optim::AdamConfig::new().init();
     let (model, optim) = load_state(blank_model(cfg, &trainer), optim, &stem)?;
     trainer.restore(model, optim, meta, &state);
@@ -175,29 +170,30 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 /// A fresh run on `cfg` that starts from the weights of the checkpoint `weights` (its
 /// `.safetensors`), which must read the same observation rows.
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
-    let (stem, _) = resumable(weights)?;
-    let meta_path = stem.with_extension("json");
-    let meta: ExpertMeta<C> = load_json(&meta_path)?;
-    meta.check(&meta_path)?;
-    let mut trainer = Trainer::new(cfg)?;
-    same_layout(&meta, &trainer, weights)?;
+    let (stem, _, meta, mut trainer) = trainer_for(cfg, weights)?;
     let model = load_model_state(blank_model(cfg, &trainer), &stem)?;
     trainer.warm_start(model, weights.display().to_string(), meta.iteration);
     Ok(trainer)
 }
 
-fn same_layout<C: TrainTask>(
-    meta: &ExpertMeta<C>,
-    trainer: &Trainer<C>,
+/// The complete checkpoint `weights` (its stem, its resume state's path and its metadata) and a
+/// fresh trainer on `cfg` whose observation rows are the checkpoint's.
+fn trainer_for<C: TrainTask>(
+    cfg: &C,
     weights: &Path,
-) -> Result<()> {
+) -> Result<(PathBuf, PathBuf, ExpertMeta<C>, Trainer<C>)> {
+    let (stem, state_path) = resumable(weights)?;
+    let meta_path = stem.with_extension("json");
+    let meta: ExpertMeta<C> = load_json(&meta_path)?;
+    meta.check(&meta_path)?;
+    let trainer = Trainer::new(cfg)?;
     if meta.layout != trainer.layout {
         return Err(Error::config(
             weights,
             "its observation layout differs from this configuration's (height scan or sizes)",
         ));
     }
-    Ok(())
+    Ok((stem, state_path, meta, trainer))
 }
 
 fn blank_model<C: TrainTask>(cfg: &C, trainer: &Trainer<C>) -> ActorCritic {
