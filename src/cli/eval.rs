@@ -139,13 +139,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(p) = args
         .policy
         .iter()
-        .find(|p| *p != "dwa")
+        .find(|p| *p != "dwa" && *p != "oracle")
         .filter(|_| !legs.is_empty())
     {
         return Err(Error::Flag {
             flag: format!("--policy {p}"),
             message: format!(
-                "xnav has no navigation policy for quadrupeds ({}) yet; run `--policy dwa`, DWA walked by the locomotion policy of the robot's size class",
+                "xnav has no navigation policy for quadrupeds ({}) yet; run `--policy dwa` (or `oracle`), walked by the locomotion policy of the robot's size class",
                 legs.iter().map(|l| l.0.as_str()).collect::<Vec<_>>().join(", ")
             ),
         }

@@ -39,7 +39,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let path = args.config.config.as_deref();
     match path.map(task_of).transpose()?.flatten() {
         None => run_task(config_or(path, WheelConfig::shipped)?, args),
-        Some(TaskKind::Locomotion) => {
+        Some(TaskKind::Locomotion | TaskKind::Navigation) => {
             let p = path.expect("an expert key comes from a file");
             run_task(load::<LocoConfig>(p)?, args)
         }

@@ -1,8 +1,12 @@
 //! `configs/quad_loco_{small,large}.toml`: velocity-tracking locomotion for one quadruped size
-//! class (legged_gym's `LeggedRobotCfg`), trained by `xnav train-expert`. The shipped files cite
-//! the source of every value.
+//! class (legged_gym's `LeggedRobotCfg`), and `configs/quad_{small,large}.toml`: the quadruped
+//! navigation experts (paper §V-A1) on the same simulation with a `[navigation]` table, both
+//! trained by `xnav train-expert`. The shipped files cite the source of every value.
 
-use super::{Check, NetConfig, PpoConfig, QuadrupedConfig, TrainConfig, Validate};
+use super::{
+    Check, CurriculumConfig, NetConfig, PpoConfig, QuadrupedConfig, RewardConfig, TaskConfig,
+    TrainConfig, Validate,
+};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -12,6 +16,9 @@ use std::path::Path;
 #[serde(rename_all = "lowercase")]
 pub enum TaskKind {
     Locomotion,
+    /// Goal-reaching from goal to joint targets (paper §IV-A), warm-started from locomotion.
+    #[serde(rename = "quadruped-navigation")]
+    Navigation,
 }
 
 /// The expert a training file names in its top-level `expert` key; none (the wheeled
@@ -27,9 +34,12 @@ pub fn task_of(path: &Path) -> Result<Option<TaskKind>> {
     match table.get("expert") {
         None => Ok(None),
         Some(toml::Value::String(s)) if s == "locomotion" => Ok(Some(TaskKind::Locomotion)),
+        Some(toml::Value::String(s)) if s == "quadruped-navigation" => {
+            Ok(Some(TaskKind::Navigation))
+        }
         Some(v) => Err(Error::config(
             path,
-            format!("expert = {v} is not an expert: allowed \"locomotion\" (or no key, for wheeled navigation)"),
+            format!("expert = {v} is not an expert: allowed \"locomotion\", \"quadruped-navigation\" (or no key, for wheeled navigation)"),
         )),
     }
 }
@@ -46,6 +56,21 @@ pub struct LocoConfig {
     pub policy: NetConfig,
     pub ppo: PpoConfig,
     pub train: TrainConfig,
+    /// The navigation task, for `expert = "quadruped-navigation"` only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<QuadNavConfig>,
+}
+
+/// A quadruped navigation expert's task (paper §IV-A): goals and reference speeds as for
+/// wheels, the navigation reward with its curriculum, and the locomotion reward (`[reward]`,
+/// tracking the route command of `task::quad_nav`) added with weight `locomotion`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadNavConfig {
+    pub task: TaskConfig,
+    pub reward: RewardConfig,
+    pub curriculum: CurriculumConfig,
+    pub locomotion: f32,
 }
 
 /// The velocity commands (legged_gym `commands`), base frame.
@@ -141,5 +166,19 @@ impl Validate for LocoConfig {
         self.policy.check(c);
         self.ppo.check(c);
         self.train.check(c);
+        let navigates = self.expert == TaskKind::Navigation;
+        c.holds(
+            "navigation",
+            navigates == self.navigation.is_some(),
+            "a [navigation] table belongs with expert = \"quadruped-navigation\", and only there",
+        );
+        if let Some(n) = &self.navigation {
+            c.nested("navigation", |c| {
+                c.nested("task", |c| n.task.check(c, self.sim.terrain.subfield_size));
+                n.reward.check(c);
+                n.curriculum.check(c);
+                c.within("locomotion", n.locomotion, 0.0, 100.0);
+            });
+        }
     }
 }

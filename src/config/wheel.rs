@@ -156,6 +156,20 @@ pub struct TaskConfig {
     pub goal_tolerance: f32,
 }
 
+impl TaskConfig {
+    /// Checks the keys of a `[task]` table for subfields `subfield_size` m wide.
+    pub fn check(&self, c: &mut Check, subfield_size: f32) {
+        c.range("goal_distance", self.goal_distance, 0.5, 50.0);
+        c.range("ref_speed", self.ref_speed, 0.01, 10.0);
+        c.within("goal_tolerance", self.goal_tolerance, 0.05, 5.0);
+        c.holds(
+            "goal_distance",
+            self.goal_distance[0] < subfield_size,
+            "the shortest goal distance must fit inside a subfield",
+        );
+    }
+}
+
 impl WheelConfig {
     /// The shipped `configs/wheel.toml`, compiled in so tests and benches share its values.
     pub fn shipped() -> Self {
@@ -226,15 +240,7 @@ impl Validate for WheelConfig {
             1.0,
         );
 
-        let g = &self.task;
-        c.range("task.goal_distance", g.goal_distance, 0.5, 50.0);
-        c.range("task.ref_speed", g.ref_speed, 0.01, 10.0);
-        c.within("task.goal_tolerance", g.goal_tolerance, 0.05, 5.0);
-        c.holds(
-            "task.goal_distance",
-            g.goal_distance[0] < t.subfield_size,
-            "the shortest goal distance must fit inside a subfield",
-        );
+        c.nested("task", |c| self.task.check(c, t.subfield_size));
         self.reward.check(c);
         self.curriculum.check(c);
         self.policy.check(c);

@@ -214,6 +214,21 @@ impl QuadrupedBody {
         std::array::from_fn(|i| self.legs[i].chain(Self::leg_angles(q, i)).0[3])
     }
 
+    /// The box over the base and the feet in the default pose, centred on the base: its length
+    /// and width, m. Planners (and the navigation task's routes) plan the body as this box.
+    pub fn footprint(&self) -> (f32, f32) {
+        let feet = self.feet(&self.default_pose);
+        let reach = |f: fn(&Vector) -> f32, half: f32| {
+            feet.iter()
+                .map(|p| f(p).abs() + self.foot_radius)
+                .fold(half, f32::max)
+        };
+        (
+            2.0 * reach(|p| p.x, 0.5 * self.base_size.x),
+            2.0 * reach(|p| p.y, 0.5 * self.base_size.y),
+        )
+    }
+
     /// Height of the base origin over flat ground when all feet touch it at joint angles `q`.
     pub fn height_at(&self, q: &[f32; JOINTS]) -> f32 {
         let lowest = self

@@ -9,17 +9,25 @@
 //!
 //! Training envs (`QuadrupedEnv::training`) also run the locomotion task (`task::locomotion`):
 //! a velocity command resampled every `command.resample_s`, the reward of each step, and the
-//! terrain curriculum at each episode's end; they are the `TrainEnv` that PPO drives.
+//! terrain curriculum at each episode's end; they are the `TrainEnv` that PPO drives. With a
+//! `[navigation]` table they run the navigation task instead (paper §IV-A): a goal with a
+//! path and a reference speed per episode, the route hint and the route command
+//! (`task::quad_nav`) in the observation, the navigation reward plus the locomotion reward of
+//! the route command, and the promote/demote curriculum of §IV-A5.
 
 use super::{TrainEnv, Transition};
-use crate::config::{LocoConfig, QuadrupedConfig, QuadrupedRanges};
+use crate::config::{LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges};
 use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS, LEGS};
 use crate::error::{Error, Result};
+use crate::eval::FreeMap;
 use crate::obs::QuadLayout;
 use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
 use crate::task::locomotion::{next_level, reward, sample_command, LocoState};
-use crate::terrain::{HardGrid, Raster};
+use crate::task::quad_nav::route_command;
+use crate::task::curriculum;
+use crate::task::reward::{StepState, Terms};
+use crate::terrain::{HardGrid, Raster, RouteField, RouteHint};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{Collider, Pose, Rotation, Vector};
@@ -62,10 +70,12 @@ pub struct QuadStepInfo {
     pub reset: bool,
     pub fell: bool,
     pub blew_up: bool,
-    /// Training: the step's reward, and at an episode's end the mean of its linear tracking
-    /// kernel.
+    /// Training: the step's reward; at an episode's end the task's success (locomotion: it did
+    /// not fall; navigation: it ended within the goal tolerance) and its score as a share of
+    /// the maximum (the mean linear tracking kernel; the goal reward's share).
     pub reward: f32,
-    pub tracking: f32,
+    pub success: bool,
+    pub share: f32,
     /// The episode ended by its time limit or by walking off its subfield.
     pub time_out: bool,
     /// It walked off its subfield.
@@ -124,6 +134,37 @@ struct Slot {
     qd_last: [f32; JOINTS],
     /// Sum of the linear tracking kernel over the episode's steps.
     tracking_sum: f32,
+    /// Navigation: this episode's goal, route and settling window.
+    nav: NavEpisode,
+}
+
+/// One navigation episode of a slot. It runs to its time limit: resting at the goal does not
+/// end it early (as it does for wheels), because the locomotion reward that standing still
+/// earns would then be lost, and the policy would learn not to rest.
+#[derive(Default)]
+struct NavEpisode {
+    goal: (f32, f32),
+    v_ref: f32,
+    route: RouteField,
+    /// The last hint and where it was read (a step's reward and the observation after it
+    /// read it at the same point).
+    hint: Option<((f32, f32), RouteHint)>,
+    /// The goal reward so far, as a share of its maximum.
+    goal_share: f32,
+}
+
+impl NavEpisode {
+    /// The route hint at `p`, read once per point.
+    fn hint(&mut self, raster: &Raster, p: (f32, f32)) -> RouteHint {
+        match self.hint {
+            Some((at, h)) if at == p => h,
+            _ => {
+                let h = self.route.hint(raster, p);
+                self.hint = Some((p, h));
+                h
+            }
+        }
+    }
 }
 
 /// N quadruped envs.
@@ -220,7 +261,11 @@ impl QuadrupedEnv {
             cfg: cfg.clone(),
             ground: grid.fields.iter().map(ground_colliders).collect(),
             grid,
-            layout: QuadLayout::new(scan.len(), rays),
+            layout: QuadLayout::new(
+                scan.len(),
+                task.as_ref().is_some_and(|t| t.navigation.is_some()),
+                rays,
+            ),
             scan,
             bodies,
             rays,
@@ -291,8 +336,8 @@ impl QuadrupedEnv {
                     reward: i.reward,
                     done: i.reset,
                     time_out: i.time_out,
-                    success: !(i.fell || i.blew_up),
-                    share: i.tracking,
+                    success: i.success,
+                    share: i.share,
                     level: i.level,
                 };
             }
@@ -389,6 +434,7 @@ impl Slot {
             contact: [true; LEGS],
             qd_last: [0.0; JOINTS],
             tracking_sum: 0.0,
+            nav: NavEpisode::default(),
         };
         slot.begin(ctx);
         slot
@@ -465,7 +511,42 @@ impl Slot {
         self.tracking_sum = 0.0;
         if let Some(task) = &ctx.task {
             self.command = sample_command(&task.command, &mut self.rng);
+            if let Some(nav) = &task.navigation {
+                self.begin_navigation(ctx, nav);
+            }
         }
+    }
+
+    /// A goal `navigation.task.goal_distance` away with a path for the body's footprint (as
+    /// the evaluation draws them), a reference speed, and the route to the goal.
+    fn begin_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig) {
+        let raster = &ctx.grid.fields[self.field].raster;
+        let (length, width) = self.body.footprint();
+        let radius = 0.5 * length.hypot(width);
+        let free = FreeMap::new(raster, radius).off_edges(ctx.cfg.terrain.clearance + radius);
+        let start = self.start;
+        let mut goal = start;
+        for _ in 0..64 {
+            let d = uniform(&mut self.rng, nav.task.goal_distance);
+            let a = self.rng.random_range(0.0..std::f32::consts::TAU);
+            goal = (start.0 + d * a.cos(), start.1 + d * a.sin());
+            if free.shortest_path(start, goal).is_some() {
+                break;
+            }
+        }
+        let n = &mut self.nav;
+        n.goal = goal;
+        n.v_ref = uniform(&mut self.rng, nav.task.ref_speed);
+        n.route.build(raster, 0.5 * width, radius, goal);
+        n.hint = None;
+        n.goal_share = 0.0;
+    }
+
+    /// The base's `(x, y, yaw)`.
+    fn planar_pose(&self) -> (f32, f32, f32) {
+        let p = self.sim.base_pose();
+        let forward = p.rotation * Vector::X;
+        (p.translation.x, p.translation.y, forward.y.atan2(forward.x))
     }
 
     /// Moves the episode's clock to a random step of its first half.
@@ -542,31 +623,12 @@ impl Slot {
             level: self.level,
             ..QuadStepInfo::default()
         };
-        if let Some(task) = &ctx.task {
-            if !blew_up {
-                let (r, lin) = self.reward(ctx, task, raster, action_last, knees);
-                info.reward = r;
-                self.tracking_sum += lin;
-            }
-            if info.reset {
-                info.tracking = self.tracking_sum / self.steps.max(1) as f32;
-                let walked = (p.x - self.start.0).hypot(p.y - self.start.1);
-                let half = 0.5 * raster.size();
-                let rows = ctx.grid.rows;
-                self.level = next_level(
-                    &task.curriculum,
-                    (self.level, rows),
-                    walked,
-                    self.commanded,
-                    half,
-                    &mut self.rng,
-                );
-            } else {
-                let every = (task.command.resample_s / dt).round().max(1.0) as u32;
-                if self.steps.is_multiple_of(every) {
-                    self.command = sample_command(&task.command, &mut self.rng);
-                }
-            }
+        match ctx.task.as_ref() {
+            Some(task) => match &task.navigation {
+                Some(nav) => self.navigate(ctx, task, nav, action_last, knees, &mut info),
+                None => self.track(ctx, task, action_last, knees, &mut info),
+            },
+            None => {}
         }
         if info.reset {
             if ctx.auto_reset {
@@ -576,6 +638,99 @@ impl Slot {
             }
         }
         info
+    }
+
+    /// The locomotion task's step: its reward, and at an episode's end its score and the
+    /// terrain curriculum by distance walked; else the command's resampling.
+    fn track(
+        &mut self,
+        ctx: &Context,
+        task: &LocoConfig,
+        action_last: [f32; JOINTS],
+        knees: usize,
+        info: &mut QuadStepInfo,
+    ) {
+        let raster = &ctx.grid.fields[self.field].raster;
+        if !info.blew_up {
+            let (r, lin) = self.reward(ctx, task, raster, action_last, knees);
+            info.reward = r;
+            self.tracking_sum += lin;
+        }
+        if info.reset {
+            info.success = !(info.fell || info.blew_up);
+            info.share = self.tracking_sum / self.steps.max(1) as f32;
+            let p = self.sim.base_pose().translation;
+            let walked = (p.x - self.start.0).hypot(p.y - self.start.1);
+            self.level = next_level(
+                &task.curriculum,
+                (self.level, ctx.grid.rows),
+                walked,
+                self.commanded,
+                0.5 * raster.size(),
+                &mut self.rng,
+            );
+        } else {
+            let every = (task.command.resample_s / ctx.cfg.env.control_dt).round().max(1.0) as u32;
+            if self.steps.is_multiple_of(every) {
+                self.command = sample_command(&task.command, &mut self.rng);
+            }
+        }
+    }
+
+    /// The navigation task's step: the reward is the navigation reward r_task · exp(c_reg ·
+    /// r_reg) of `task::reward` plus `locomotion` × the locomotion reward of the route command
+    /// the policy was given; walking off the subfield is a failure, not a time-out; at an
+    /// episode's end the level moves by §IV-A5's rule (a fall demotes).
+    fn navigate(
+        &mut self,
+        ctx: &Context,
+        task: &LocoConfig,
+        nav: &QuadNavConfig,
+        action_last: [f32; JOINTS],
+        knees: usize,
+        info: &mut QuadStepInfo,
+    ) {
+        let raster = &ctx.grid.fields[self.field].raster;
+        let dt = ctx.cfg.env.control_dt;
+        let tolerance = nav.task.goal_tolerance;
+        let (x, y, yaw) = self.planar_pose();
+        let distance = (self.nav.goal.0 - x).hypot(self.nav.goal.1 - y);
+        let hint = self.nav.hint(raster, (x, y));
+        let timeout = info.time_out && !info.out_of_bounds;
+        info.time_out = timeout;
+        if !info.blew_up {
+            let (v, w) = self.sim.base_velocity();
+            let steps_left = ctx.cfg.episode_steps().saturating_sub(self.steps as usize);
+            let state = StepState {
+                distance,
+                route_distance: hint.remaining,
+                velocity: (v.x, v.y),
+                yaw_rate: w.z,
+                heading: (yaw.cos(), yaw.sin()),
+                to_goal: hint.direction,
+                v_ref: self.nav.v_ref,
+                time_left_s: steps_left as f32 * dt,
+                collided: info.collided,
+                tolerance,
+                ..StepState::default()
+            };
+            let terms = Terms::of(&state, &nav.reward);
+            self.nav.goal_share += terms.goal * dt;
+            let (walk, _) = self.reward(ctx, task, raster, action_last, knees);
+            info.reward = terms.reward(&nav.reward, true, dt) + nav.locomotion * walk;
+        }
+        if info.reset {
+            info.success = timeout && distance <= tolerance;
+            info.share = self.nav.goal_share;
+            self.level = curriculum::next_level(
+                &nav.curriculum,
+                self.level,
+                ctx.grid.rows,
+                distance,
+                info.out_of_bounds || info.fell || info.blew_up,
+                &mut self.rng,
+            );
+        }
     }
 
     /// Whether a foot or a knee is inside an obstacle cell, below its top.
@@ -657,6 +812,37 @@ impl Slot {
         reward(&task.reward, task.command.zero_below, &state)
     }
 
+    /// Writes the navigation inputs (`obs::QUAD_NAV`: the goal in the base frame, v_ref, λ_t,
+    /// the route hint) into `out`, and sets the command to the route command there.
+    fn observe_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig, out: &mut [f32]) {
+        let raster = &ctx.grid.fields[self.field].raster;
+        let (x, y, yaw) = self.planar_pose();
+        let hint = self.nav.hint(raster, (x, y));
+        let (s, c) = yaw.sin_cos();
+        let base = |(dx, dy): (f32, f32)| (c * dx + s * dy, -s * dx + c * dy);
+        let goal = base((self.nav.goal.0 - x, self.nav.goal.1 - y));
+        let direction = base(hint.direction);
+        let time_left = 1.0 - self.steps as f32 / ctx.cfg.episode_steps() as f32;
+        out.copy_from_slice(&[
+            goal.0,
+            goal.1,
+            self.nav.v_ref,
+            time_left,
+            hint.remaining,
+            direction.0,
+            direction.1,
+        ]);
+        let command = &ctx.task.as_ref().expect("navigation is a task").command;
+        self.command = route_command(
+            hint.remaining,
+            direction,
+            self.nav.v_ref,
+            nav.task.goal_tolerance,
+            command.ang_vel_z[1],
+            command.zero_below,
+        );
+    }
+
     /// Foot `leg`'s gait clock, sin 2π(φ + offset): swing while positive, stance while not.
     fn clock(&self, leg: usize) -> f32 {
         (std::f32::consts::TAU * (self.phase + TROT[leg])).sin()
@@ -664,7 +850,7 @@ impl Slot {
 
     fn observe(&mut self, ctx: &Context, row: &mut [f32]) {
         let l = &ctx.layout;
-        let b = &self.body;
+        let b = self.body.clone();
         let pose = self.sim.base_pose();
         let inv = pose.rotation.inverse();
         let (v, _) = self.sim.base_velocity();
@@ -683,6 +869,9 @@ impl Slot {
             &mut self.rng,
             &mut row[l.proprio.clone()],
         );
+        if let Some(nav) = ctx.task.as_ref().and_then(|t| t.navigation.as_ref()) {
+            self.observe_navigation(ctx, nav, &mut row[l.nav.clone()]);
+        }
         row[l.command.clone()].copy_from_slice(&self.command);
         for (k, o) in row[l.gait.clone()].iter_mut().enumerate() {
             *o = self.clock(k);

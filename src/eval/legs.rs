@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::obs::SensorLayout;
 use crate::policy::{Embodiment, LocoPolicy, Policy};
 use crate::task::Outcome;
-use crate::terrain::{layout_seed, HardGrid};
+use crate::terrain::{layout_seed, HardGrid, Raster};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::Vector;
@@ -45,14 +45,7 @@ pub enum LegRobot {
 /// The footprint and limits a (v, ω) planner plans a quadruped with: a box over its base and
 /// its feet in the default pose, the locomotion policy's top forward speed and yaw rate.
 pub fn planning_body(body: &QuadrupedBody, limits: (f32, f32)) -> WheeledBody {
-    let feet = body.feet(&body.default_pose);
-    let reach = |f: fn(&Vector) -> f32, half: f32| {
-        feet.iter()
-            .map(|p| f(p).abs() + body.foot_radius)
-            .fold(half, f32::max)
-    };
-    let length = 2.0 * reach(|p| p.x, 0.5 * body.base_size.x);
-    let width = 2.0 * reach(|p| p.y, 0.5 * body.base_size.y);
+    let (length, width) = body.footprint();
     WheeledBody::new(
         WheeledShape::Box,
         body.mass(),
@@ -339,12 +332,17 @@ pub fn evaluate_legs(
         let mut trials = LeggedTrials::new(env, loco, goals, drawn.v_refs, protocol.max_steps);
         let bar = progress_bar(drawn.setups.len());
         bar.set_prefix(name.clone());
+        let rasters: Vec<&Raster> = drawn
+            .starts
+            .iter()
+            .map(|s| &grid.fields[s.field].raster)
+            .collect();
         let scene = Scene {
             setups: &drawn.setups,
             robots: &robots_seen,
             control_dt: sim.env.control_dt,
             tolerance: task.goal_tolerance,
-            truth: None,
+            truth: Some(&rasters),
         };
         let (results, _) = drive(&mut trials, &scene, policy, &bar);
         bar.finish_and_clear();

@@ -137,7 +137,7 @@ impl Policy for Oracle {
             d.pose = truth.poses[i];
             d.goal = truth.goals[i];
             if d.route.is_empty() || d.off_route() > REPLAN_M {
-                d.plan(&truth.terrain.subfields[truth.subfields[i]].raster);
+                d.plan(truth.rasters[i]);
             }
         });
     }

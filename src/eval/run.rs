@@ -11,7 +11,7 @@ use crate::env::{RaySource, Trial, VecEnv};
 use crate::obs::SensorLayout;
 use crate::policy::{Embodiment, Policy, Truth};
 use crate::task::{at_rest, Outcome, SETTLE_STEPS};
-use crate::terrain::TerrainGrid;
+use crate::terrain::{Raster, TerrainGrid};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
 
@@ -122,26 +122,29 @@ pub fn run(
             }
         })
         .collect();
-    let subfields: Vec<usize> = trials.iter().map(|t| t.subfield).collect();
+    let rasters: Vec<&Raster> = trials
+        .iter()
+        .map(|t| &grid.subfields[t.subfield].raster)
+        .collect();
     let scene = Scene {
         setups: &setups,
         robots: &robots,
         control_dt: cfg.env.control_dt,
         tolerance: cfg.task.goal_tolerance,
-        truth: Some((&grid, &subfields)),
+        truth: Some(&rasters),
     };
     drive(&mut env, &scene, policy, progress)
 }
 
 /// What `drive` needs besides the envs: the trials, the robots as the policy sees them, the
-/// control step, the goal tolerance, and for a policy that reads it the true map (the wheeled
-/// layouts and each trial's subfield).
+/// control step, the goal tolerance, and for a policy that reads it the true map (each
+/// trial's obstacle raster).
 pub struct Scene<'a> {
     pub setups: &'a [TrialSetup],
     pub robots: &'a [Embodiment],
     pub control_dt: f32,
     pub tolerance: f32,
-    pub truth: Option<(&'a TerrainGrid, &'a [usize])>,
+    pub truth: Option<&'a [&'a Raster]>,
 }
 
 /// Steps every trial of `env` with `policy` until each has ended: by time-out, leaving its
@@ -174,10 +177,9 @@ pub fn drive(
     let mut actions = vec![0.0f32; 2 * n];
     let goals: Vec<(f32, f32)> = setups.iter().map(|s| s.goal).collect();
     while live.iter().any(|&l| l) {
-        if let (true, Some((terrain, subfields))) = (policy.reads_truth(), scene.truth) {
+        if let (true, Some(rasters)) = (policy.reads_truth(), scene.truth) {
             policy.see(&Truth {
-                terrain,
-                subfields,
+                rasters,
                 goals: &goals,
                 poses: &last,
             });

@@ -50,6 +50,16 @@ impl ActorCritic {
         }
     }
 
+    /// The same actor and critic reading `extra` more observations after their own, with zero
+    /// weights (a warm start onto a wider observation, `Mlp::widen`).
+    pub fn widen(self, extra: usize) -> Self {
+        ActorCritic {
+            actor: self.actor.widen(extra),
+            critic: self.critic.widen(extra),
+            log_std: self.log_std,
+        }
+    }
+
     /// π(·|o) for a batch of normalised observations `[n, obs]`.
     pub fn policy(&self, obs: Tensor<2>) -> Gaussian {
         Gaussian {

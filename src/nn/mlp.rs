@@ -1,7 +1,7 @@
 //! A multilayer perceptron: linear layers with an activation between them, none after the last.
 
 use crate::config::ActivationKind;
-use burn::module::Module;
+use burn::module::{Module, Param};
 use burn::nn::activation::{Activation, ActivationConfig};
 use burn::nn::{EluConfig, Linear, LinearConfig};
 use burn::tensor::{Device, Tensor};
@@ -36,6 +36,17 @@ impl Mlp {
         }
         .init(device);
         Mlp { layers, activation }
+    }
+
+    /// The same network reading `extra` more inputs after its own, their weights zero: on the
+    /// inputs it had it computes what it computed before.
+    pub fn widen(mut self, extra: usize) -> Self {
+        let first = &mut self.layers[0];
+        let w = first.weight.val();
+        let [_, out] = w.dims();
+        let zeros = Tensor::zeros([extra, out], &w.device());
+        first.weight = Param::from_tensor(Tensor::cat(vec![w, zeros], 0).detach());
+        self
     }
 
     pub fn forward(&self, mut x: Tensor<2>) -> Tensor<2> {

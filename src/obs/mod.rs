@@ -9,8 +9,8 @@ mod quadruped;
 mod spec;
 mod unified;
 
-pub use quadruped::{QuadLayout, COMMAND};
-pub use spec::ExpertSpec;
+pub use quadruped::{QuadLayout, COMMAND, QUAD_NAV};
+pub use spec::{ExpertSpec, RowLayout};
 pub use unified::{UnifiedLayout, UNIFIED_ACTION, UNIFIED_PROPRIO};
 
 use crate::embodiment::WheeledBody;

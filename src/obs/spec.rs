@@ -13,6 +13,11 @@ pub trait RowLayout:
 {
     fn row_len(&self) -> usize;
     fn scan_points(&self) -> usize;
+    /// Whether rows of `self` begin with rows of `base` and only add values after them, so
+    /// that a network reading `base` widens to read `self` (`ActorCritic::widen`).
+    fn extends(&self, _base: &Self) -> bool {
+        false
+    }
 }
 
 impl RowLayout for super::ExpertLayout {
@@ -28,6 +33,10 @@ impl RowLayout for super::ExpertLayout {
 impl RowLayout for super::QuadLayout {
     fn row_len(&self) -> usize {
         self.len
+    }
+
+    fn extends(&self, base: &Self) -> bool {
+        super::QuadLayout::extends(self, base)
     }
 
     fn scan_points(&self) -> usize {
@@ -84,7 +93,8 @@ impl ExpertSpec for crate::config::LocoConfig {
 
     fn layout(&self) -> Self::Layout {
         let scan = &self.sim.sensors.height_scan;
-        super::QuadLayout::new(crate::sensors::HeightScan::new(scan).len(), false)
+        let nav = self.navigation.is_some();
+        super::QuadLayout::new(crate::sensors::HeightScan::new(scan).len(), nav, false)
     }
 
     fn net(&self) -> &NetConfig {

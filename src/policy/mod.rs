@@ -18,7 +18,7 @@ pub use temporal_ensemble::TemporalEnsemble;
 
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
-use crate::terrain::TerrainGrid;
+use crate::terrain::Raster;
 
 /// What a policy may know about each env's robot: its body (limits, footprint) and where its
 /// rays start in the base frame (the camera's horizontal position).
@@ -34,12 +34,11 @@ pub fn wrap_angle(a: f32) -> f32 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
-/// What the simulator knows and no robot sees: the layouts, each env's subfield and goal, and
-/// its true pose `(x, y, yaw)` in its subfield. The evaluator hands it over before every step
-/// to a policy that `reads_truth`.
+/// What the simulator knows and no robot sees: each env's obstacle raster and goal, and its
+/// true pose `(x, y, yaw)` on that raster. The evaluator hands it over before every step to a
+/// policy that `reads_truth`.
 pub struct Truth<'a> {
-    pub terrain: &'a TerrainGrid,
-    pub subfields: &'a [usize],
+    pub rasters: &'a [&'a Raster],
     pub goals: &'a [(f32, f32)],
     pub poses: &'a [(f32, f32, f32)],
 }

@@ -5,9 +5,10 @@ use super::task::TrainTask;
 use super::trainer::{IterationStats, ResumeState, Trainer};
 use crate::error::{Error, Result};
 use crate::nn::{train_device, ActorCritic};
+use crate::obs::RowLayout;
 use crate::policy::expert::ExpertMeta;
 use crate::run::checkpoint::{
-    load_json, load_model_state, load_state, save_json, save_state, save_weights,
+    load_json, load_state, load_weights, save_json, save_state, save_weights,
 };
 use crate::run::{
     resumable, resume_path, run_job, Job, JobEnd, JobSpec, Panel, LEVEL_PANEL, SUCCESS_PANEL,
@@ -159,7 +160,9 @@ impl<C: TrainTask> Job for Trainer<C> {
 
 /// A trainer continuing from the checkpoint `weights` (its `.safetensors`).
 pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<C>, ResumeState)> {
-    let (stem, state_path, meta, mut trainer) = trainer_for(cfg, weights)?;
+    let (stem, state_path) = resumable(weights)?;
+    let mut trainer = Trainer::new(cfg)?;
+    let meta = fitting_meta(&trainer, weights, false)?;
     let state: ResumeState = load_json(&state_path)?;
     let optim = burn::optim::AdamConfig::new().init();
     let (model, optim) = load_state(blank_model(cfg, &trainer), optim, &stem)?;
@@ -167,33 +170,38 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
     Ok((trainer, state))
 }
 
-/// A fresh run on `cfg` that starts from the weights of the checkpoint `weights` (its
-/// `.safetensors`), which must read the same observation rows.
+/// A fresh run on `cfg` that starts from the policy `weights` (a `.safetensors` beside its
+/// `.json`: a checkpoint or a shipped policy), which reads the same observation rows or rows
+/// that this configuration's extend (`RowLayout::extends`: the networks then widen, the new
+/// inputs' weights zero).
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
-    let (stem, _, meta, mut trainer) = trainer_for(cfg, weights)?;
-    let model = load_model_state(blank_model(cfg, &trainer), &stem)?;
+    let mut trainer = Trainer::new(cfg)?;
+    let meta = fitting_meta(&trainer, weights, true)?;
+    let (from, to) = (C::row_len(&meta.layout), C::row_len(&trainer.layout));
+    let blank = ActorCritic::new(from, C::ACTIONS, cfg.net(), &train_device());
+    let model = load_weights(blank, weights, None)?.widen(to - from);
     trainer.warm_start(model, weights.display().to_string(), meta.iteration);
     Ok(trainer)
 }
 
-/// The complete checkpoint `weights` (its stem, its resume state's path and its metadata) and a
-/// fresh trainer on `cfg` whose observation rows are the checkpoint's.
-fn trainer_for<C: TrainTask>(
-    cfg: &C,
+/// The metadata beside `weights`, checked, whose observation rows are the trainer's or, with
+/// `widen`, extended by them.
+fn fitting_meta<C: TrainTask>(
+    trainer: &Trainer<C>,
     weights: &Path,
-) -> Result<(PathBuf, PathBuf, ExpertMeta<C>, Trainer<C>)> {
-    let (stem, state_path) = resumable(weights)?;
-    let meta_path = stem.with_extension("json");
+    widen: bool,
+) -> Result<ExpertMeta<C>> {
+    let meta_path = weights.with_extension("json");
     let meta: ExpertMeta<C> = load_json(&meta_path)?;
     meta.check(&meta_path)?;
-    let trainer = Trainer::new(cfg)?;
-    if meta.layout != trainer.layout {
+    let fits = meta.layout == trainer.layout || (widen && trainer.layout.extends(&meta.layout));
+    if !fits {
         return Err(Error::config(
             weights,
             "its observation layout differs from this configuration's (height scan or sizes)",
         ));
     }
-    Ok((stem, state_path, meta, trainer))
+    Ok(meta)
 }
 
 fn blank_model<C: TrainTask>(cfg: &C, trainer: &Trainer<C>) -> ActorCritic {

@@ -299,8 +299,8 @@ pub fn load_state<M: Module>(
     Ok((model, optim.load_record(record)))
 }
 
-/// Restores the model half of what `save_state` wrote (a warm start takes no optimiser).
-pub fn load_model_state<M: Module>(model: M, stem: &Path) -> Result<M> {
+/// Restores the model half of what `save_state` wrote.
+fn load_model_state<M: Module>(model: M, stem: &Path) -> Result<M> {
     let model_path = stem.with_extension("state.bpk");
     model
         .try_load_file(&model_path)

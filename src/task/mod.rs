@@ -3,6 +3,7 @@
 
 pub mod curriculum;
 pub mod locomotion;
+pub mod quad_nav;
 pub mod reward;
 
 use crate::config::TaskConfig;
