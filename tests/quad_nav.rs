@@ -1,0 +1,144 @@
+//! The quadruped navigation task: its rows carry the goal, the route hint and the route
+//! command; a navigation expert warm-starts from a locomotion checkpoint and then walks as
+//! that policy did; a configuration that names the task needs its table.
+
+mod common;
+
+use rand::{Rng, SeedableRng};
+use xnav::config::{load, parse, LocoConfig};
+use xnav::env::{QuadrupedEnv, TrainEnv};
+use xnav::nn::{matrix, train_device, values};
+use xnav::obs::QUAD_NAV;
+use xnav::rl::runner::{save_checkpoint, warm_trainer};
+use xnav::rl::Trainer;
+use xnav::task::quad_nav::route_command;
+
+fn shipped(name: &str) -> LocoConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs")
+        .join(name);
+    load(&path).unwrap()
+}
+
+/// A shipped file with a few envs, small terrain and tiny networks.
+fn tiny(name: &str) -> LocoConfig {
+    let mut cfg = shipped(name);
+    cfg.sim.env.num_envs = 6;
+    cfg.sim.terrain.rows = 3;
+    cfg.ppo.steps_per_env = 8;
+    cfg.ppo.epochs = 1;
+    cfg.ppo.minibatches = 2;
+    cfg.policy.actor_hidden = vec![16];
+    cfg.policy.critic_hidden = vec![16];
+    cfg
+}
+
+/// Each env's row holds its goal 1.5–6 m from the start in the base frame, v_ref, the time
+/// left and the route hint, and its command slot holds the route command of that hint.
+#[test]
+fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
+    let cfg = tiny("quad_small.toml");
+    let nav = cfg.navigation.clone().unwrap();
+    let mut env = QuadrupedEnv::training(&cfg).unwrap();
+    let l = env.layout().clone();
+    assert_eq!(l.nav.len(), QUAD_NAV);
+    assert_eq!(l.nav.start, l.height_scan.end);
+    let check = |env: &QuadrupedEnv| {
+        for row in env.obs().chunks_exact(l.len) {
+            let n = &row[l.nav.clone()];
+            let (goal, v_ref, time_left, remaining) = ((n[0], n[1]), n[2], n[3], n[4]);
+            let direction = (n[5], n[6]);
+            let straight = goal.0.hypot(goal.1);
+            assert!(straight <= nav.task.goal_distance[1] + 0.5, "{n:?}");
+            assert!((nav.task.ref_speed[0]..=nav.task.ref_speed[1]).contains(&v_ref));
+            assert!((0.0..=1.0).contains(&time_left));
+            assert!(remaining >= straight - 0.1, "a route shorter than the line: {n:?}");
+            let unit = direction.0.hypot(direction.1);
+            assert!((unit - 1.0).abs() < 1e-3 || unit == 0.0, "{n:?}");
+            let c = &cfg.command;
+            let expected = route_command(
+                remaining,
+                direction,
+                v_ref,
+                nav.task.goal_tolerance,
+                c.ang_vel_z[1],
+                c.zero_below,
+            );
+            assert_eq!(&row[l.command.clone()], &expected[..]);
+        }
+    };
+    check(&env);
+    // At the start the goal lies the drawn distance away.
+    for row in env.obs().chunks_exact(l.len) {
+        let g = &row[l.nav.start..l.nav.start + 2];
+        let d = g[0].hypot(g[1]);
+        assert!(d >= nav.task.goal_distance[0] - 0.05, "{g:?}");
+    }
+    let zero = vec![0.0; 12 * env.num_envs()];
+    for _ in 0..30 {
+        TrainEnv::step(&mut env, &zero);
+        check(&env);
+    }
+}
+
+/// `--init` from a locomotion checkpoint widens its networks onto the navigation rows: on any
+/// row the expert's action means and values are the locomotion policy's on the row's
+/// locomotion part, whatever the navigation inputs after it say.
+#[test]
+fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
+    let loco_cfg = tiny("quad_loco_small.toml");
+    let mut loco = Trainer::new(&loco_cfg).unwrap();
+    let s = loco.iteration();
+    let stem = common::scratch("quad-nav", "warm").join("iter_1");
+    let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+
+    let nav_cfg = tiny("quad_small.toml");
+    let expert = warm_trainer(&nav_cfg, &weights).unwrap();
+    assert!(expert.layout.extends(&loco.layout));
+    assert_eq!(expert.layout.len, loco.layout.len + QUAD_NAV);
+    assert_eq!(expert.warm_start.as_ref().map(|w| w.1), Some(1));
+    let (d, wide) = (loco.layout.len, expert.layout.len);
+    let dev = train_device();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let n = 7;
+    let narrow: Vec<f32> = (0..n * d).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let mut rows = Vec::new();
+    for r in narrow.chunks_exact(d) {
+        rows.extend_from_slice(r);
+        rows.extend((0..wide - d).map(|_| rng.random_range(-5.0..5.0f32)));
+    }
+    let before = loco.ppo.model.policy(matrix(narrow.clone(), n, d, &dev)).mean;
+    let after = expert.ppo.model.policy(matrix(rows.clone(), n, wide, &dev)).mean;
+    let v_before = values(loco.ppo.model.value(matrix(narrow, n, d, &dev)));
+    let v_after = values(expert.ppo.model.value(matrix(rows, n, wide, &dev)));
+    for (a, b) in values(before).iter().zip(values(after)).chain(v_before.iter().zip(v_after)) {
+        assert!((a - b).abs() < 1e-5, "{a} against {b}");
+    }
+    assert_eq!(expert.ppo.model.std(), loco.ppo.model.std());
+
+    // The other way round, a navigation checkpoint's rows are not a locomotion file's.
+    let nav_stem = common::scratch("quad-nav", "narrow").join("iter_0");
+    let mut expert = expert;
+    let s = expert.iteration();
+    let nav_weights = save_checkpoint(&expert, &nav_stem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&nav_stem, 1).unwrap();
+    let err = warm_trainer(&loco_cfg, &nav_weights).err().expect("narrower rows");
+    assert!(err.to_string().contains("observation layout"), "{err}");
+}
+
+/// `expert = "quadruped-navigation"` needs its `[navigation]` table, and a locomotion file
+/// may not have one: one line naming the table.
+#[test]
+fn the_navigation_table_goes_with_the_navigation_expert_only() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/quad_small.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let start = text.find("[navigation]").unwrap();
+    let end = text.find("[command]").unwrap();
+    let without = format!("{}{}", &text[..start], &text[end..]);
+    let err = parse::<LocoConfig>(&without, &path).unwrap_err().to_string();
+    assert!(err.contains("navigation") && !err.contains('\n'), "{err}");
+    let loco = text.replace("expert = \"quadruped-navigation\"", "expert = \"locomotion\"");
+    let err = parse::<LocoConfig>(&loco, &path).unwrap_err().to_string();
+    assert!(err.contains("navigation") && !err.contains('\n'), "{err}");
+}
