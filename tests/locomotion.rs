@@ -152,7 +152,7 @@ fn a_set_command_is_in_the_observation() {
 #[test]
 fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     use xnav::config::{DwaConfig, SizeClass};
-    use xnav::eval::{evaluate_legs, CameraChoice, LegRobot, Protocol, TrialClass};
+    use xnav::eval::{evaluate_legs, CameraChoice, LegPolicy, LegRobot, Protocol, TrialClass};
     use xnav::policy::{Dwa, LocoPolicy};
     let mut legs = Trainer::new(&tiny_loco()).unwrap();
     let stats = legs.iteration();
@@ -171,7 +171,8 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     let robots = vec![("go2".to_string(), LegRobot::Named(go2))];
     let task = WheelConfig::shipped().task;
     let mut dwa = Dwa::new(DwaConfig::shipped());
-    let s = &evaluate_legs(&task, &protocol, &robots, &mut dwa, &mut locos).unwrap()[0];
+    let modular = LegPolicy::Modular(&mut dwa);
+    let s = &evaluate_legs(&task, &protocol, &robots, modular, &mut locos).unwrap()[0];
     assert_eq!(s.trials + s.infeasible, 6);
     let fell = s.classes[&TrialClass::Fell];
     assert!(
@@ -182,8 +183,9 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
     // The large class has no policy among those loaded: one line saying so.
     let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
+    let modular = LegPolicy::Modular(&mut dwa);
     let err =
-        evaluate_legs(&task, &protocol, &large, &mut dwa, &mut locos).expect_err("no large policy");
+        evaluate_legs(&task, &protocol, &large, modular, &mut locos).expect_err("no large policy");
     assert!(err.to_string().contains("Large"), "{err}");
 }
 

@@ -52,7 +52,10 @@ fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
             assert!(straight <= nav.task.goal_distance[1] + 0.5, "{n:?}");
             assert!((nav.task.ref_speed[0]..=nav.task.ref_speed[1]).contains(&v_ref));
             assert!((0.0..=1.0).contains(&time_left));
-            assert!(remaining >= straight - 0.1, "a route shorter than the line: {n:?}");
+            assert!(
+                remaining >= straight - 0.1,
+                "a route shorter than the line: {n:?}"
+            );
             let unit = direction.0.hypot(direction.1);
             assert!((unit - 1.0).abs() < 1e-3 || unit == 0.0, "{n:?}");
             let c = &cfg.command;
@@ -108,11 +111,23 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
         rows.extend_from_slice(r);
         rows.extend((0..wide - d).map(|_| rng.random_range(-5.0..5.0f32)));
     }
-    let before = loco.ppo.model.policy(matrix(narrow.clone(), n, d, &dev)).mean;
-    let after = expert.ppo.model.policy(matrix(rows.clone(), n, wide, &dev)).mean;
+    let before = loco
+        .ppo
+        .model
+        .policy(matrix(narrow.clone(), n, d, &dev))
+        .mean;
+    let after = expert
+        .ppo
+        .model
+        .policy(matrix(rows.clone(), n, wide, &dev))
+        .mean;
     let v_before = values(loco.ppo.model.value(matrix(narrow, n, d, &dev)));
     let v_after = values(expert.ppo.model.value(matrix(rows, n, wide, &dev)));
-    for (a, b) in values(before).iter().zip(values(after)).chain(v_before.iter().zip(v_after)) {
+    for (a, b) in values(before)
+        .iter()
+        .zip(values(after))
+        .chain(v_before.iter().zip(v_after))
+    {
         assert!((a - b).abs() < 1e-5, "{a} against {b}");
     }
     assert_eq!(expert.ppo.model.std(), loco.ppo.model.std());
@@ -123,7 +138,9 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
     let s = expert.iteration();
     let nav_weights = save_checkpoint(&expert, &nav_stem, &s, 1.0, "test").unwrap();
     xnav::run::checkpoint::seal(&nav_stem, 1).unwrap();
-    let err = warm_trainer(&loco_cfg, &nav_weights).err().expect("narrower rows");
+    let err = warm_trainer(&loco_cfg, &nav_weights)
+        .err()
+        .expect("narrower rows");
     assert!(err.to_string().contains("observation layout"), "{err}");
 }
 
@@ -136,9 +153,58 @@ fn the_navigation_table_goes_with_the_navigation_expert_only() {
     let start = text.find("[navigation]").unwrap();
     let end = text.find("[command]").unwrap();
     let without = format!("{}{}", &text[..start], &text[end..]);
-    let err = parse::<LocoConfig>(&without, &path).unwrap_err().to_string();
+    let err = parse::<LocoConfig>(&without, &path)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("navigation") && !err.contains('\n'), "{err}");
-    let loco = text.replace("expert = \"quadruped-navigation\"", "expert = \"locomotion\"");
+    let loco = text.replace(
+        "expert = \"quadruped-navigation\"",
+        "expert = \"locomotion\"",
+    );
     let err = parse::<LocoConfig>(&loco, &path).unwrap_err().to_string();
     assert!(err.contains("navigation") && !err.contains('\n'), "{err}");
+}
+
+/// A navigation expert walks its trials from the goal in its own row: the shipped small
+/// locomotion policy widened onto the navigation rows (iteration 0 of a warm start, which walks
+/// the route command) takes A1 to some of its goals on the first layouts, and each success
+/// ends within the tolerance; a large robot has no expert among those loaded.
+#[test]
+fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
+    use std::sync::Arc;
+    use xnav::config::{SizeClass, WheelConfig};
+    use xnav::embodiment::named_quadruped;
+    use xnav::eval::{evaluate_legs, CameraChoice, LegPolicy, LegRobot, Protocol};
+    use xnav::policy::{shipped_path, LocoPolicy};
+    let mut cfg = shipped("quad_small.toml");
+    cfg.sim.env.num_envs = 4;
+    let start = warm_trainer(&cfg, &shipped_path(SizeClass::Small)).unwrap();
+    let stem = common::scratch("quad-nav", "eval").join("expert");
+    let stats = xnav::rl::trainer::IterationStats::default();
+    let weights = save_checkpoint(&start, &stem, &stats, 0.0, "test").unwrap();
+    let mut experts = vec![LocoPolicy::load(&weights).unwrap()];
+    assert!(experts[0].navigates());
+    let protocol = Protocol {
+        trials: 24,
+        layouts: 100,
+        max_steps: 1500,
+        seed: 0,
+        camera: CameraChoice::Sim,
+    };
+    let a1 = Arc::new(named_quadruped("a1").unwrap().body);
+    let robots = vec![("a1".to_string(), LegRobot::Named(a1))];
+    let task = WheelConfig::shipped().task;
+    let policy = LegPolicy::Experts("expert".into());
+    let s = &evaluate_legs(&task, &protocol, &robots, policy, &mut experts).unwrap()[0];
+    assert_eq!((s.policy.as_str(), s.trials + s.infeasible), ("expert", 24));
+    assert!(s.sr > 0.0, "no goal reached: {s:?}");
+    assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
+    let policy = LegPolicy::Experts("expert".into());
+    let err = evaluate_legs(&task, &protocol, &large, policy, &mut experts).expect_err("no expert");
+    assert!(
+        err.to_string()
+            .contains("navigation expert of the Large class"),
+        "{err}"
+    );
 }

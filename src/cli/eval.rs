@@ -11,8 +11,8 @@ use xnav::embodiment::{
 };
 use xnav::env::RaySource;
 use xnav::eval::{
-    evaluate, evaluate_legs, level_table, size_class, table, CameraChoice, LegRobot, Oracle,
-    PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
+    evaluate, evaluate_legs, level_table, size_class, table, CameraChoice, LegPolicy, LegRobot,
+    Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
 };
 use xnav::policy::expert::SHIPPED;
 use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy};
@@ -136,21 +136,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         }
     }
-    if let Some(p) = args
-        .policy
-        .iter()
-        .find(|p| *p != "dwa" && *p != "oracle")
-        .filter(|_| !legs.is_empty())
-    {
-        return Err(Error::Flag {
-            flag: format!("--policy {p}"),
-            message: format!(
-                "xnav has no navigation policy for quadrupeds ({}) yet; run `--policy dwa` (or `oracle`), walked by the locomotion policy of the robot's size class",
-                legs.iter().map(|l| l.0.as_str()).collect::<Vec<_>>().join(", ")
-            ),
-        }
-        .into());
-    }
     let dwa_cfg = match &args.dwa_config {
         Some(p) => xnav::config::load(p)?,
         None => DwaConfig::shipped(),
@@ -162,25 +147,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         seed: args.seed,
         camera: args.camera,
     };
-    let mut policies = args
-        .policy
-        .iter()
-        .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference, args.deadband))
-        .collect::<anyhow::Result<Vec<_>>>()?;
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
     if !legs.is_empty() {
-        let mut locos = locomotion_policies(&args.loco, &legs)?;
-        for policy in policies.iter_mut() {
-            summaries.extend(evaluate_legs(
-                &cfg.task,
-                &protocol,
-                &legs,
-                policy.as_mut(),
-                &mut locos,
-            )?);
+        let mut locos = None;
+        for name in &args.policy {
+            if MODULAR.contains(&name.as_str()) {
+                let locos = match &mut locos {
+                    Some(l) => l,
+                    None => locos.insert(locomotion_policies(&args.loco, &legs)?),
+                };
+                let mut policy = load_policy(name, &cfg, &dwa_cfg, None, None)?;
+                let policy = LegPolicy::Modular(policy.as_mut());
+                summaries.extend(evaluate_legs(&cfg.task, &protocol, &legs, policy, locos)?);
+            } else {
+                let (label, mut experts) = leg_experts(name, &legs)?;
+                let policy = LegPolicy::Experts(label);
+                summaries.extend(evaluate_legs(
+                    &cfg.task,
+                    &protocol,
+                    &legs,
+                    policy,
+                    &mut experts,
+                )?);
+            }
         }
     }
+    let mut policies = args
+        .policy
+        .iter()
+        .filter(|_| !robots.is_empty())
+        .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference, args.deadband))
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
     for policy in policies.iter_mut().filter(|_| !robots.is_empty()) {
         let rays = match args.rays {
@@ -235,15 +233,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The locomotion policies the quadrupeds of `legs` walk with: those of `given`, else the
-/// shipped one of each size class they need.
-fn locomotion_policies(
-    given: &[PathBuf],
-    legs: &[(String, LegRobot)],
-) -> xnav::Result<Vec<LocoPolicy>> {
-    if !given.is_empty() {
-        return given.iter().map(|p| LocoPolicy::load(p)).collect();
-    }
+/// The size classes of `legs`, each once.
+fn classes(legs: &[(String, LegRobot)]) -> Vec<SizeClass> {
     let mut classes: Vec<SizeClass> = Vec::new();
     for (_, robot) in legs {
         let class = match robot {
@@ -254,7 +245,62 @@ fn locomotion_policies(
             classes.push(class);
         }
     }
-    classes.into_iter().map(LocoPolicy::shipped).collect()
+    classes
+}
+
+/// The (v, ω) policies a quadruped runs walked by a locomotion policy.
+const MODULAR: [&str; 2] = ["dwa", "oracle"];
+/// `--policy` for the shipped quadruped navigation experts.
+const QUAD_EXPERT: &str = "quad-expert";
+
+/// The navigation experts that `--policy name` means on the quadrupeds of `legs`, and the name
+/// reports give them: the shipped one of each size class (`quad-expert`), or one checkpoint.
+fn leg_experts(
+    name: &str,
+    legs: &[(String, LegRobot)],
+) -> anyhow::Result<(String, Vec<LocoPolicy>)> {
+    if name == QUAD_EXPERT {
+        let experts = classes(legs)
+            .into_iter()
+            .map(LocoPolicy::shipped_expert)
+            .collect::<xnav::Result<Vec<_>>>()?;
+        return Ok((name.into(), experts));
+    }
+    let path = Path::new(name);
+    if path.extension().is_some_and(|e| e == "safetensors") {
+        let expert = LocoPolicy::load(path)?;
+        if !expert.navigates() {
+            return Err(Error::config(
+                path,
+                "a locomotion policy walks velocity commands, not to goals: pass it as `--loco` with `--policy dwa`",
+            )
+            .into());
+        }
+        let label = path
+            .file_stem()
+            .map_or(name.into(), |s| s.to_string_lossy().into_owned());
+        return Ok((label, vec![expert]));
+    }
+    Err(Error::Flag {
+        flag: format!("--policy {name}"),
+        message: format!(
+            "xnav has no general navigation policy for quadrupeds ({}) yet; run `--policy quad-expert` (the navigation experts), `--policy dwa` or `oracle` (walked by the locomotion policy of the robot's size class), or a navigation expert's checkpoint",
+            legs.iter().map(|l| l.0.as_str()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+    .into())
+}
+
+/// The locomotion policies the quadrupeds of `legs` walk with: those of `given`, else the
+/// shipped one of each size class they need.
+fn locomotion_policies(
+    given: &[PathBuf],
+    legs: &[(String, LegRobot)],
+) -> xnav::Result<Vec<LocoPolicy>> {
+    if !given.is_empty() {
+        return given.iter().map(|p| LocoPolicy::load(p)).collect();
+    }
+    classes(legs).into_iter().map(LocoPolicy::shipped).collect()
 }
 
 /// `dwa`, `oracle`, the shipped expert, or a checkpoint (an expert's, whose height scan must match
@@ -271,6 +317,13 @@ fn load_policy(
     }
     if name == "oracle" {
         return Ok(Box::new(Oracle::new()));
+    }
+    if name == QUAD_EXPERT {
+        return Err(Error::Flag {
+            flag: format!("--policy {name}"),
+            message: "the quadruped navigation experts walk quadrupeds only: pass go2, a1, anymal_b or random-quadruped-small|large as --robot".into(),
+        }
+        .into());
     }
     if name == nav_act::SHIPPED || (name != SHIPPED && is_nav_act(Path::new(name))) {
         let mut policy = if name == nav_act::SHIPPED {

@@ -23,9 +23,9 @@ use crate::eval::FreeMap;
 use crate::obs::QuadLayout;
 use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
+use crate::task::curriculum;
 use crate::task::locomotion::{next_level, reward, sample_command, LocoState};
 use crate::task::quad_nav::route_command;
-use crate::task::curriculum;
 use crate::task::reward::{StepState, Terms};
 use crate::terrain::{HardGrid, Raster, RouteField, RouteHint};
 use rand::{Rng, SeedableRng};
@@ -54,13 +54,16 @@ pub enum Bodies {
 }
 
 /// Where one evaluation trial starts: its body, its subfield, the base's `(x, y, yaw)` there,
-/// and the random stream its env draws from.
+/// the random stream its env draws from, and the goal and reference speed a navigation task's
+/// trial takes instead of drawing them.
 #[derive(Clone, Debug)]
 pub struct QuadStart {
     pub body: Arc<QuadrupedBody>,
     pub field: usize,
     pub pose: (f32, f32, f32),
     pub stream: u64,
+    pub goal: (f32, f32),
+    pub v_ref: f32,
 }
 
 /// How one env's last control step ended.
@@ -192,12 +195,15 @@ impl QuadrupedEnv {
     }
 
     /// One env per trial, each its body at its start, run once: an env whose trial ended
-    /// (time-out, fall, off the field) stops, its row keeping its last observation.
+    /// (time-out, fall, off the field) stops, its row keeping its last observation. With a
+    /// navigation `task` (an expert's configuration) the rows carry its inputs toward each
+    /// trial's goal.
     pub fn trials(
         cfg: &QuadrupedConfig,
         grid: Arc<HardGrid>,
         starts: &[QuadStart],
         rays: bool,
+        task: Option<&LocoConfig>,
     ) -> Result<Self> {
         let mut cfg = cfg.clone();
         cfg.env.num_envs = starts.len();
@@ -205,7 +211,7 @@ impl QuadrupedEnv {
             .first()
             .map(|s| s.body.clone())
             .ok_or_else(|| Error::config("--trials", "no trial to run"))?;
-        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, None)?;
+        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task.cloned())?;
         env.ctx.auto_reset = false;
         let ctx = &env.ctx;
         env.slots
@@ -518,25 +524,33 @@ impl Slot {
     }
 
     /// A goal `navigation.task.goal_distance` away with a path for the body's footprint (as
-    /// the evaluation draws them), a reference speed, and the route to the goal.
+    /// the evaluation draws them) and a reference speed, or a trial's own; and the route to
+    /// the goal.
     fn begin_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig) {
         let raster = &ctx.grid.fields[self.field].raster;
         let (length, width) = self.body.footprint();
         let radius = 0.5 * length.hypot(width);
-        let free = FreeMap::new(raster, radius).off_edges(ctx.cfg.terrain.clearance + radius);
-        let start = self.start;
-        let mut goal = start;
-        for _ in 0..64 {
-            let d = uniform(&mut self.rng, nav.task.goal_distance);
-            let a = self.rng.random_range(0.0..std::f32::consts::TAU);
-            goal = (start.0 + d * a.cos(), start.1 + d * a.sin());
-            if free.shortest_path(start, goal).is_some() {
-                break;
+        let (goal, v_ref) = match &self.fixed {
+            Some(trial) => (trial.goal, trial.v_ref),
+            None => {
+                let free =
+                    FreeMap::new(raster, radius).off_edges(ctx.cfg.terrain.clearance + radius);
+                let start = self.start;
+                let mut goal = start;
+                for _ in 0..64 {
+                    let d = uniform(&mut self.rng, nav.task.goal_distance);
+                    let a = self.rng.random_range(0.0..std::f32::consts::TAU);
+                    goal = (start.0 + d * a.cos(), start.1 + d * a.sin());
+                    if free.shortest_path(start, goal).is_some() {
+                        break;
+                    }
+                }
+                (goal, uniform(&mut self.rng, nav.task.ref_speed))
             }
-        }
+        };
         let n = &mut self.nav;
         n.goal = goal;
-        n.v_ref = uniform(&mut self.rng, nav.task.ref_speed);
+        n.v_ref = v_ref;
         n.route.build(raster, 0.5 * width, radius, goal);
         n.hint = None;
         n.goal_share = 0.0;
@@ -670,7 +684,9 @@ impl Slot {
                 &mut self.rng,
             );
         } else {
-            let every = (task.command.resample_s / ctx.cfg.env.control_dt).round().max(1.0) as u32;
+            let every = (task.command.resample_s / ctx.cfg.env.control_dt)
+                .round()
+                .max(1.0) as u32;
             if self.steps.is_multiple_of(every) {
                 self.command = sample_command(&task.command, &mut self.rng);
             }

@@ -6,7 +6,9 @@
 //!
 //! A navigation policy here commands (v, ω), as on wheels; `LeggedTrials` walks each command
 //! with the locomotion policy of the body's size class (v_x = v, v_y = 0, ω_z = ω), which is
-//! the structure of the paper's modular baselines (a planner over a learned gait). Rays start
+//! the structure of the paper's modular baselines (a planner over a learned gait). A
+//! quadruped navigation expert instead walks from the goal to joint targets itself, reading
+//! its trial's navigation row (`LegPolicy::Experts`). Rays start
 //! at each robot's camera; only placed obstacles block them and the planners' maps: stairs,
 //! blocks and rough ground, which the size classes are trained to walk over, do not.
 
@@ -76,11 +78,14 @@ pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
 }
 
 /// Quadruped trials behind the (v, ω) interface of `TrialEnv`: the envs with their rays, the
-/// locomotion policy that walks the commands, and the navigation rows (`SensorLayout` with
-/// no height scan) that the policy reads.
+/// policy that walks (the locomotion policy that walks the commands, or a navigation expert
+/// that walks to the goal and ignores them), and the navigation rows (`SensorLayout` with no
+/// height scan) that a (v, ω) policy reads.
 pub struct LeggedTrials<'a> {
     env: QuadrupedEnv,
-    loco: &'a mut LocoPolicy,
+    walker: &'a mut LocoPolicy,
+    /// Whether the walker follows the commands (the modular baseline).
+    commanded: bool,
     layout: SensorLayout,
     rows: Vec<f32>,
     goals: Vec<(f32, f32)>,
@@ -93,21 +98,25 @@ pub struct LeggedTrials<'a> {
 }
 
 impl<'a> LeggedTrials<'a> {
+    /// Trials of `env` toward `goals` at `v_refs`, walked by `walker`, which follows the
+    /// commands if `commanded`.
     pub fn new(
         env: QuadrupedEnv,
-        loco: &'a mut LocoPolicy,
+        walker: &'a mut LocoPolicy,
+        commanded: bool,
         goals: Vec<(f32, f32)>,
         v_refs: Vec<f32>,
         max_steps: u32,
     ) -> Self {
         let n = env.num_envs();
         let layout = SensorLayout::wheeled(0);
-        let limits = command_limits(loco);
+        let limits = command_limits(walker);
         let mut t = LeggedTrials {
             rows: vec![0.0; n * layout.len],
             layout,
             env,
-            loco,
+            walker,
+            commanded,
             goals,
             v_refs,
             steps: 0,
@@ -121,7 +130,7 @@ impl<'a> LeggedTrials<'a> {
     }
 
     /// The navigation rows from the envs' state: (v, ω), the goal in the base frame, the
-    /// reference speed, the time left and the rays.
+    /// reference speed, the time left and the rays (zero where the envs cast none).
     fn write_rows(&mut self) {
         let (l, q) = (&self.layout, self.env.layout());
         let obs = self.env.obs();
@@ -137,7 +146,10 @@ impl<'a> LeggedTrials<'a> {
             row[l.goal.start + 1] = -s * dx + c * dy;
             row[l.v_ref] = self.v_refs[i];
             row[l.time_left] = 1.0 - self.steps as f32 / self.max_steps as f32;
-            row[l.rays.clone()].copy_from_slice(&obs[i * q.len..(i + 1) * q.len][q.rays.clone()]);
+            if !q.rays.is_empty() {
+                let rays = &obs[i * q.len..(i + 1) * q.len][q.rays.clone()];
+                row[l.rays.clone()].copy_from_slice(rays);
+            }
         }
     }
 }
@@ -153,11 +165,15 @@ impl TrialEnv for LeggedTrials<'_> {
 
     fn step(&mut self, commands: &[f32]) {
         let (max_v, max_w) = self.limits;
-        for (i, c) in commands.chunks_exact(2).enumerate() {
+        for (i, c) in commands
+            .chunks_exact(2)
+            .enumerate()
+            .filter(|_| self.commanded)
+        {
             let v = c[0].clamp(-max_v, max_v);
             self.env.set_command(i, [v, 0.0, c[1].clamp(-max_w, max_w)]);
         }
-        self.loco
+        self.walker
             .act(self.env.layout(), self.env.obs(), &mut self.joints);
         self.env.step(&self.joints);
         self.steps += 1;
@@ -199,12 +215,11 @@ impl TrialEnv for LeggedTrials<'_> {
     }
 }
 
-/// One robot's trials: starts, goals with their geodesics, reference speeds; and the count of
-/// trials left out for want of a goal with a path.
+/// One robot's trials: starts with their goals and reference speeds, the goals' geodesics;
+/// and the count of trials left out for want of a goal with a path.
 struct Drawn {
     starts: Vec<QuadStart>,
     setups: Vec<TrialSetup>,
-    v_refs: Vec<f32>,
     infeasible: usize,
 }
 
@@ -222,7 +237,6 @@ fn draw_trials(
     let mut d = Drawn {
         starts: Vec::new(),
         setups: Vec::new(),
-        v_refs: Vec::new(),
         infeasible: 0,
     };
     for t in 0..protocol.trials {
@@ -263,13 +277,14 @@ fn draw_trials(
             continue;
         };
         let yaw = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
-        d.v_refs
-            .push(uniform(&mut rng, task.ref_speed).min(limits.0));
+        let v_ref = uniform(&mut rng, task.ref_speed).min(limits.0);
         d.starts.push(QuadStart {
             body,
             field: layout,
             pose: (start.0, start.1, yaw),
             stream: t as u64,
+            goal,
+            v_ref,
         });
         d.setups.push(TrialSetup {
             start,
@@ -286,16 +301,56 @@ fn draw_trials(
     d
 }
 
+/// What walks a quadruped's trials.
+pub enum LegPolicy<'a> {
+    /// A (v, ω) policy whose commands the locomotion policy of the robot's size class walks
+    /// (the modular baseline).
+    Modular(&'a mut dyn Policy),
+    /// Navigation experts, one per size class, walking from the goal to joint targets; reported
+    /// under this name.
+    Experts(String),
+}
+
+/// The (v, ω) policy that `drive` steps while a navigation expert walks: it commands nothing,
+/// since the expert reads its trial's goal from its own row.
+struct Walked(String);
+
+impl Policy for Walked {
+    fn name(&self) -> String {
+        self.0.clone()
+    }
+
+    fn reads_rays(&self) -> bool {
+        false
+    }
+
+    fn reset(&mut self, _robots: &[Embodiment], _control_dt: f32) {}
+
+    fn act(&mut self, _layout: &SensorLayout, _obs: &[f32], _live: &[bool], actions: &mut [f32]) {
+        actions.fill(0.0);
+    }
+}
+
 /// Evaluates `policy` on each quadruped of `robots` under `protocol` (goals, reference speeds
-/// and tolerance from `task`), its commands walked by the locomotion policy of the robot's
-/// size class from `locos`.
+/// and tolerance from `task`), walked by the policy of the robot's size class from `walkers`:
+/// locomotion policies for a modular `policy`, the navigation experts themselves for
+/// `LegPolicy::Experts`.
 pub fn evaluate_legs(
     task: &TaskConfig,
     protocol: &Protocol,
     robots: &[(String, LegRobot)],
-    policy: &mut dyn Policy,
-    locos: &mut [LocoPolicy],
+    policy: LegPolicy,
+    walkers: &mut [LocoPolicy],
 ) -> Result<Vec<Summary>> {
+    let experts = matches!(policy, LegPolicy::Experts(_));
+    let mut walked;
+    let policy: &mut dyn Policy = match policy {
+        LegPolicy::Modular(p) => p,
+        LegPolicy::Experts(name) => {
+            walked = Walked(name);
+            &mut walked
+        }
+    };
     let mut summaries = Vec::new();
     for (name, robot) in robots {
         let t0 = Instant::now();
@@ -303,21 +358,28 @@ pub fn evaluate_legs(
             LegRobot::Named(b) => super::size_class(b),
             LegRobot::Random(c) => *c,
         };
-        let loco = locos
+        let walker = walkers
             .iter_mut()
             .find(|l| l.class() == class)
             .ok_or_else(|| Error::Robot {
                 source_name: format!("--robot {name}"),
-                message: format!("no locomotion policy of the {class:?} class was loaded"),
+                message: format!(
+                    "no {} of the {class:?} class was loaded",
+                    if experts {
+                        "navigation expert"
+                    } else {
+                        "locomotion policy"
+                    }
+                ),
             })?;
-        let sim = trial_config(loco, protocol);
+        let sim = trial_config(walker, protocol);
         let grid = Arc::new(HardGrid::held_out_legs(
             &sim.terrain,
             &sim.hard_terrain,
             protocol.layouts,
             protocol.seed,
         ));
-        let limits = command_limits(loco);
+        let limits = command_limits(walker);
         let drawn = draw_trials(protocol, task, &sim, &grid, robot, limits);
         let robots_seen: Vec<Embodiment> = drawn
             .starts
@@ -327,9 +389,20 @@ pub fn evaluate_legs(
                 ray_origin: (s.body.camera.x, s.body.camera.y),
             })
             .collect();
-        let env = QuadrupedEnv::trials(&sim, grid.clone(), &drawn.starts, true)?;
-        let goals = drawn.setups.iter().map(|s| s.goal).collect();
-        let mut trials = LeggedTrials::new(env, loco, goals, drawn.v_refs, protocol.max_steps);
+        let navigation = experts.then(|| walker.meta.config.clone());
+        let rays = policy.reads_rays();
+        let env =
+            QuadrupedEnv::trials(&sim, grid.clone(), &drawn.starts, rays, navigation.as_ref())?;
+        let goals = drawn.starts.iter().map(|s| s.goal).collect();
+        let v_refs = drawn.starts.iter().map(|s| s.v_ref).collect();
+        let mut trials = LeggedTrials::new(
+            env,
+            walker,
+            navigation.is_none(),
+            goals,
+            v_refs,
+            protocol.max_steps,
+        );
         let bar = progress_bar(drawn.setups.len());
         bar.set_prefix(name.clone());
         let rasters: Vec<&Raster> = drawn

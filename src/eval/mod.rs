@@ -15,7 +15,7 @@ pub mod tracking;
 
 pub use failure::TrialClass;
 pub use geodesic::FreeMap;
-pub use legs::{evaluate_legs, LegRobot};
+pub use legs::{evaluate_legs, LegPolicy, LegRobot};
 pub use metrics::{spl, success_rate, TrialResult};
 pub use oracle::Oracle;
 pub use plot::PathPlot;

@@ -1,6 +1,8 @@
-//! A trained locomotion policy (`train-expert` on `configs/quad_loco_*.toml`): a velocity
-//! command and the quadruped's row in, 12 joint actions out (the mean of its Gaussian, clipped
-//! as in training). The modular baseline drives it with DWA's (v, ω); `xnav track` measures it.
+//! A trained quadruped policy (`train-expert` on `configs/quad_loco_*.toml` or
+//! `configs/quad_*.toml`): the quadruped's row in, 12 joint actions out (the mean of its
+//! Gaussian, clipped as in training). A locomotion policy follows the row's velocity command:
+//! the modular baseline drives it with DWA's (v, ω), `xnav track` measures it. A navigation
+//! expert reads its trial's goal from the row and walks to it.
 
 use super::expert::{expert_network, ExpertMeta};
 use crate::config::{LocoConfig, SizeClass};
@@ -20,10 +22,23 @@ pub struct LocoPolicy {
 /// Where the shipped locomotion policy of `class` lies: `assets/policies/quad_loco_CLASS` in
 /// the working directory, else in the source tree this binary was built from.
 pub fn shipped_path(class: SizeClass) -> PathBuf {
-    let name = match class {
-        SizeClass::Small => "quad_loco_small.safetensors",
-        SizeClass::Large => "quad_loco_large.safetensors",
-    };
+    asset(&format!("quad_loco_{}.safetensors", class_name(class)))
+}
+
+/// Where the shipped navigation expert of `class` lies: `assets/policies/quad_CLASS`, found
+/// as `shipped_path` finds the locomotion policies.
+pub fn expert_path(class: SizeClass) -> PathBuf {
+    asset(&format!("quad_{}.safetensors", class_name(class)))
+}
+
+fn class_name(class: SizeClass) -> &'static str {
+    match class {
+        SizeClass::Small => "small",
+        SizeClass::Large => "large",
+    }
+}
+
+fn asset(name: &str) -> PathBuf {
     let here = Path::new("assets/policies").join(name);
     if here.exists() {
         return here;
@@ -45,17 +60,35 @@ impl LocoPolicy {
         })
     }
 
-    /// The shipped policy of `class`, or an error that says how to train one.
+    /// The shipped locomotion policy of `class`, or an error that says how to train one.
     pub fn shipped(class: SizeClass) -> Result<Self> {
         let path = shipped_path(class);
         if !path.exists() {
-            let c = format!("{class:?}").to_lowercase();
+            let c = class_name(class);
             return Err(Error::config(
                 &path,
                 format!("no {c} locomotion policy is shipped yet; train one with `xnav train-expert --config configs/quad_loco_{c}.toml` and pass its checkpoint"),
             ));
         }
         Self::load(&path)
+    }
+
+    /// The shipped navigation expert of `class`, or an error that says how to train one.
+    pub fn shipped_expert(class: SizeClass) -> Result<Self> {
+        let path = expert_path(class);
+        if !path.exists() {
+            let c = class_name(class);
+            return Err(Error::config(
+                &path,
+                format!("no {c} quadruped navigation expert is shipped yet; train one with `xnav train-expert --config configs/quad_{c}.toml --init assets/policies/quad_loco_{c}.safetensors` and pass its checkpoint as --policy"),
+            ));
+        }
+        Self::load(&path)
+    }
+
+    /// Whether it is a navigation expert (else a locomotion policy).
+    pub fn navigates(&self) -> bool {
+        self.meta.config.navigation.is_some()
     }
 
     /// The size class it was trained on.

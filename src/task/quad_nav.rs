@@ -49,11 +49,17 @@ mod tests {
     /// turns on the spot the short way; inside the tolerance it stands.
     #[test]
     fn the_route_command_walks_turns_and_stands() {
-        assert_eq!(route_command(3.0, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.8, 0.0, 0.0]);
+        assert_eq!(
+            route_command(3.0, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2),
+            [0.8, 0.0, 0.0]
+        );
         let behind_left = route_command(3.0, (-0.6, 0.8), 0.8, 0.5, 1.0, 0.2);
         assert_eq!(behind_left, [0.0, 0.0, 1.0]);
         let right = route_command(3.0, (0.8, -0.6), 0.8, 0.5, 1.0, 0.2);
-        assert!((right[0] - 0.64).abs() < 1e-5 && right[2] == -1.0, "{right:?}");
+        assert!(
+            (right[0] - 0.64).abs() < 1e-5 && right[2] == -1.0,
+            "{right:?}"
+        );
         assert_eq!(route_command(0.4, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
         assert_eq!(route_command(0.0, (0.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
         // Ramping: half-way up the ramp, half of v_ref (above the stand threshold).
