@@ -20,6 +20,8 @@ pub struct TrialResult {
     pub collisions: u32,
     /// When the robot first came within the goal tolerance, s.
     pub time_to_goal: Option<f32>,
+    /// When a fall ended the trial, s.
+    pub time_to_fall: Option<f32>,
     pub final_distance: f32,
     pub out_of_bounds: bool,
     /// A quadruped that fell (which ends its trial as a failure).
@@ -53,6 +55,14 @@ pub fn spl(trials: &[TrialResult]) -> f64 {
 }
 
 /// The mean of `values`, 0 for none.
+/// The median of `values` (the mean of the middle two for an even count), none if empty.
+pub fn median(values: impl Iterator<Item = f32>) -> Option<f64> {
+    let mut v: Vec<f32> = values.collect();
+    v.sort_by(f32::total_cmp);
+    let n = v.len();
+    (n > 0).then(|| 0.5 * (v[(n - 1) / 2] as f64 + v[n / 2] as f64))
+}
+
 pub fn mean(values: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 {

@@ -2,7 +2,7 @@
 //! table of trial classes per level, and the JSON document.
 
 use super::failure::TrialClass;
-use super::metrics::{mean, spl, success_rate, TrialResult};
+use super::metrics::{mean, median, spl, success_rate, TrialResult};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -32,8 +32,10 @@ pub struct Summary {
     pub path_length_m: f64,
     pub geodesic_m: f64,
     pub out_of_bounds: usize,
-    /// The share of trials that ended in a fall (quadrupeds; 0 for wheels).
+    /// The share of trials that ended in a fall (quadrupeds; 0 for wheels), and the median
+    /// time into the trial at which they fell, s.
     pub fall_rate: f64,
+    pub time_to_fall_s: Option<f64>,
     /// Trials left out because no start and goal with a path for this robot were found.
     pub infeasible: usize,
     pub wall_s: f64,
@@ -73,6 +75,7 @@ impl Summary {
             geodesic_m: mean(results.iter().map(|r| r.geodesic as f64)),
             out_of_bounds: results.iter().filter(|r| r.out_of_bounds).count(),
             fall_rate: mean(results.iter().map(|r| r.fell as u8 as f64)),
+            time_to_fall_s: median(results.iter().filter_map(|r| r.time_to_fall)),
             infeasible,
             wall_s,
         }

@@ -227,6 +227,7 @@ pub fn drive(
             if ended {
                 r.out_of_bounds = outcome == Outcome::OutOfBounds;
                 r.fell = outcome == Outcome::Fell;
+                r.time_to_fall = r.fell.then_some(r.steps as f32 * scene.control_dt);
                 r.final_distance = distance;
                 r.success = !r.out_of_bounds && !r.fell && distance <= tolerance;
                 r.rested = settled[i] >= SETTLE_STEPS;
