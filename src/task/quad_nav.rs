@@ -46,7 +46,8 @@ mod tests {
     use super::*;
 
     /// Far from the goal and facing the route it walks at v_ref without turning; facing away it
-    /// turns on the spot the short way; inside the tolerance it stands.
+    /// turns on the spot the short way; inside the tolerance it creeps on without turning, and
+    /// stands once the ramped speed falls below the stand threshold.
     #[test]
     fn the_route_command_walks_turns_and_stands() {
         assert_eq!(
@@ -60,10 +61,16 @@ mod tests {
             (right[0] - 0.64).abs() < 1e-5 && right[2] == -1.0,
             "{right:?}"
         );
-        assert_eq!(route_command(0.4, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
+        // Inside the tolerance it creeps on without turning (0.3 of v_ref at 0.4 m), stands
+        // where that falls below the stand threshold (0.8 of it, off the route), and stands
+        // within half the tolerance.
+        let creep = route_command(0.4, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2);
+        assert!((creep[0] - 0.24).abs() < 1e-5 && creep[2] == 0.0, "{creep:?}");
+        assert_eq!(route_command(0.4, (0.8, 0.6), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
+        assert_eq!(route_command(0.25, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
         assert_eq!(route_command(0.0, (0.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
         // Ramping: half-way up the ramp, half of v_ref (above the stand threshold).
-        let ramp = route_command(0.75, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2);
+        let ramp = route_command(0.5, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2);
         assert!((ramp[0] - 0.4).abs() < 1e-5 && ramp[2] == 0.0);
     }
 }
