@@ -637,12 +637,11 @@ impl Slot {
             level: self.level,
             ..QuadStepInfo::default()
         };
-        match ctx.task.as_ref() {
-            Some(task) => match &task.navigation {
+        if let Some(task) = &ctx.task {
+            match &task.navigation {
                 Some(nav) => self.navigate(ctx, task, nav, action_last, knees, &mut info),
                 None => self.track(ctx, task, action_last, knees, &mut info),
-            },
-            None => {}
+            }
         }
         if info.reset {
             if ctx.auto_reset {

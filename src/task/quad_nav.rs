@@ -65,9 +65,15 @@ mod tests {
         // where that falls below the stand threshold (0.8 of it, off the route), and stands
         // within half the tolerance.
         let creep = route_command(0.4, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2);
-        assert!((creep[0] - 0.24).abs() < 1e-5 && creep[2] == 0.0, "{creep:?}");
+        assert!(
+            (creep[0] - 0.24).abs() < 1e-5 && creep[2] == 0.0,
+            "{creep:?}"
+        );
         assert_eq!(route_command(0.4, (0.8, 0.6), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
-        assert_eq!(route_command(0.25, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
+        assert_eq!(
+            route_command(0.25, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2),
+            [0.0; 3]
+        );
         assert_eq!(route_command(0.0, (0.0, 0.0), 0.8, 0.5, 1.0, 0.2), [0.0; 3]);
         // Ramping: half-way up the ramp, half of v_ref (above the stand threshold).
         let ramp = route_command(0.5, (1.0, 0.0), 0.8, 0.5, 1.0, 0.2);
