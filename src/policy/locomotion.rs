@@ -62,28 +62,28 @@ impl LocoPolicy {
 
     /// The shipped locomotion policy of `class`, or an error that says how to train one.
     pub fn shipped(class: SizeClass) -> Result<Self> {
-        let path = shipped_path(class);
-        if !path.exists() {
-            let c = class_name(class);
-            return Err(Error::config(
-                &path,
-                format!("no {c} locomotion policy is shipped yet; train one with `xnav train-expert --config configs/quad_loco_{c}.toml` and pass its checkpoint"),
-            ));
-        }
-        Self::load(&path)
+        let c = class_name(class);
+        Self::load_shipped(
+            &shipped_path(class),
+            format!("no {c} locomotion policy is shipped yet; train one with `xnav train-expert --config configs/quad_loco_{c}.toml` and pass its checkpoint"),
+        )
     }
 
     /// The shipped navigation expert of `class`, or an error that says how to train one.
     pub fn shipped_expert(class: SizeClass) -> Result<Self> {
-        let path = expert_path(class);
+        let c = class_name(class);
+        Self::load_shipped(
+            &expert_path(class),
+            format!("no {c} quadruped navigation expert is shipped yet; train one with `xnav train-expert --config configs/quad_{c}.toml --init assets/policies/quad_loco_{c}.safetensors` and pass its checkpoint as --policy"),
+        )
+    }
+
+    /// The policy at `path`, or the error `missing` if there is none.
+    fn load_shipped(path: &Path, missing: String) -> Result<Self> {
         if !path.exists() {
-            let c = class_name(class);
-            return Err(Error::config(
-                &path,
-                format!("no {c} quadruped navigation expert is shipped yet; train one with `xnav train-expert --config configs/quad_{c}.toml --init assets/policies/quad_loco_{c}.safetensors` and pass its checkpoint as --policy"),
-            ));
+            return Err(Error::config(path, missing));
         }
-        Self::load(&path)
+        Self::load(path)
     }
 
     /// Whether it is a navigation expert (else a locomotion policy).
