@@ -31,7 +31,8 @@ pub struct Args {
     /// Robots, comma-separated: jackal, dingo, create3, turtlebot2, random-wheeled; the
     /// quadrupeds go2, a1, anymal_b, random-quadruped-small, random-quadruped-large (see
     /// `xnav robots`). Quadrupeds run the legs' protocol (rough obstacle fields and hard
-    /// terrains) with `--policy dwa` walked by the locomotion policy of their size class.
+    /// terrains) with `--policy dwa` or `oracle` walked by the locomotion policy of their size
+    /// class, or with `--policy quad-expert` or a navigation expert's checkpoint.
     #[arg(long, value_delimiter = ',', default_value = "jackal")]
     robot: Vec<String>,
     /// Evaluate a robot described by this URDF instead of named robots: a differential-drive
@@ -46,8 +47,9 @@ pub struct Args {
     /// Policies, comma-separated: `xnav` (the shipped Nav-ACT, distilled here and compiled in),
     /// `wheel-expert` (the shipped PPO expert, compiled in), `dwa` (the classical baseline),
     /// `oracle` (A* on the true map and pure pursuit from the true pose: the layouts' ceiling),
-    /// or a checkpoint (`NAME.safetensors` beside its `NAME.json`) of
-    /// an expert or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
+    /// `quad-expert` (the shipped quadruped navigation experts, one per size class), or a
+    /// checkpoint (`NAME.safetensors` beside its `NAME.json`) of an expert (wheeled, or a
+    /// quadruped navigation expert of `configs/quad_*.toml`) or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
     /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
     #[arg(long, value_delimiter = ',', default_value = "xnav")]
     policy: Vec<String>,
