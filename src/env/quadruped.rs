@@ -865,7 +865,10 @@ impl Slot {
 
     fn observe(&mut self, ctx: &Context, row: &mut [f32]) {
         let l = &ctx.layout;
-        let b = self.body.clone();
+        if let Some(nav) = ctx.task.as_ref().and_then(|t| t.navigation.as_ref()) {
+            self.observe_navigation(ctx, nav, &mut row[l.nav.clone()]);
+        }
+        let b = &self.body;
         let pose = self.sim.base_pose();
         let inv = pose.rotation.inverse();
         let (v, _) = self.sim.base_velocity();
@@ -884,9 +887,6 @@ impl Slot {
             &mut self.rng,
             &mut row[l.proprio.clone()],
         );
-        if let Some(nav) = ctx.task.as_ref().and_then(|t| t.navigation.as_ref()) {
-            self.observe_navigation(ctx, nav, &mut row[l.nav.clone()]);
-        }
         row[l.command.clone()].copy_from_slice(&self.command);
         for (k, o) in row[l.gait.clone()].iter_mut().enumerate() {
             *o = self.clock(k);
