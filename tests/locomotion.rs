@@ -172,7 +172,7 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     let task = WheelConfig::shipped().task;
     let mut dwa = Dwa::new(DwaConfig::shipped());
     let modular = LegPolicy::Modular(&mut dwa);
-    let s = &evaluate_legs(&task, &protocol, &robots, modular, &mut locos).unwrap()[0];
+    let s = &evaluate_legs(&task, &protocol, &robots, modular, &mut locos, None).unwrap()[0];
     assert_eq!(s.trials + s.infeasible, 6);
     let fell = s.classes[&TrialClass::Fell];
     assert!(
@@ -184,8 +184,8 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     // The large class has no policy among those loaded: one line saying so.
     let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
     let modular = LegPolicy::Modular(&mut dwa);
-    let err =
-        evaluate_legs(&task, &protocol, &large, modular, &mut locos).expect_err("no large policy");
+    let err = evaluate_legs(&task, &protocol, &large, modular, &mut locos, None)
+        .expect_err("no large policy");
     assert!(err.to_string().contains("Large"), "{err}");
 }
 

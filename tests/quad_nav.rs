@@ -168,13 +168,14 @@ fn the_navigation_table_goes_with_the_navigation_expert_only() {
 /// A navigation expert walks its trials from the goal in its own row: the shipped small
 /// locomotion policy widened onto the navigation rows (iteration 0 of a warm start, which walks
 /// the route command) takes A1 to some of its goals on the first layouts, and each success
-/// ends within the tolerance; a large robot has no expert among those loaded.
+/// ends within the tolerance, and the trials' paths draw as `--plot` draws them; a large robot
+/// has no expert among those loaded.
 #[test]
 fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
     use std::sync::Arc;
     use xnav::config::{SizeClass, WheelConfig};
     use xnav::embodiment::named_quadruped;
-    use xnav::eval::{evaluate_legs, CameraChoice, LegPolicy, LegRobot, Protocol};
+    use xnav::eval::{evaluate_legs, CameraChoice, LegPolicy, LegRobot, PathPlot, Protocol};
     use xnav::policy::{shipped_path, LocoPolicy};
     let mut cfg = shipped("quad_small.toml");
     cfg.sim.env.num_envs = 4;
@@ -195,13 +196,31 @@ fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
     let robots = vec![("a1".to_string(), LegRobot::Named(a1))];
     let task = WheelConfig::shipped().task;
     let policy = LegPolicy::Experts("expert".into());
-    let s = &evaluate_legs(&task, &protocol, &robots, policy, &mut experts).unwrap()[0];
+    let mut plot = PathPlot::new(&WheelConfig::shipped());
+    let s = &evaluate_legs(
+        &task,
+        &protocol,
+        &robots,
+        policy,
+        &mut experts,
+        Some(&mut plot),
+    )
+    .unwrap()[0];
     assert_eq!((s.policy.as_str(), s.trials + s.infeasible), ("expert", 24));
     assert!(s.sr > 0.0, "no goal reached: {s:?}");
     assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    let png = stem.with_extension("png");
+    plot.draw(&png).unwrap();
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
+        "{} bytes",
+        bytes.len()
+    );
     let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
     let policy = LegPolicy::Experts("expert".into());
-    let err = evaluate_legs(&task, &protocol, &large, policy, &mut experts).expect_err("no expert");
+    let err =
+        evaluate_legs(&task, &protocol, &large, policy, &mut experts, None).expect_err("no expert");
     assert!(
         err.to_string()
             .contains("navigation expert of the Large class"),

@@ -151,6 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
+    let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
     if !legs.is_empty() {
         let mut locos = None;
         for name in &args.policy {
@@ -161,7 +162,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 };
                 let mut policy = load_policy(name, &cfg, &dwa_cfg, None, None)?;
                 let policy = LegPolicy::Modular(policy.as_mut());
-                summaries.extend(evaluate_legs(&cfg.task, &protocol, &legs, policy, locos)?);
+                summaries.extend(evaluate_legs(
+                    &cfg.task,
+                    &protocol,
+                    &legs,
+                    policy,
+                    locos,
+                    plot.as_mut(),
+                )?);
             } else {
                 let (label, mut experts) = leg_experts(name, &legs)?;
                 let policy = LegPolicy::Experts(label);
@@ -171,6 +179,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     &legs,
                     policy,
                     &mut experts,
+                    plot.as_mut(),
                 )?);
             }
         }
@@ -181,7 +190,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .filter(|_| !robots.is_empty())
         .map(|name| load_policy(name, &cfg, &dwa_cfg, args.inference, args.deadband))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
     for policy in policies.iter_mut().filter(|_| !robots.is_empty()) {
         let rays = match args.rays {
             _ if !policy.reads_rays() => RaySource::Off,

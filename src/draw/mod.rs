@@ -76,6 +76,19 @@ pub fn field_grey(h: f32) -> RGBColor {
     RGBColor(g, g, g)
 }
 
+/// The colour of a share `t` of a height range, blue (low) through green to red (high): the
+/// quadrupeds' hard terrains.
+pub fn heat(t: f32) -> RGBColor {
+    let t = t.clamp(0.0, 1.0);
+    let (r, g, b) = if t < 0.5 {
+        (0.0, 2.0 * t, 1.0 - 2.0 * t)
+    } else {
+        (2.0 * t - 1.0, 2.0 - 2.0 * t, 0.0)
+    };
+    let mix = |c: f32| (90.0 + 150.0 * c) as u8;
+    RGBColor(mix(r), mix(g), mix(b))
+}
+
 /// The height raster in grey, a frame, and every obstacle's outline, filling `root`.
 pub fn draw_field<'a>(root: &Area<'a>, field: &Subfield, dims: (i32, i32)) -> DrawResult<'a> {
     draw_heights(root, &field.raster, dims, field_grey)?;

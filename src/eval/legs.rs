@@ -14,6 +14,7 @@
 
 use super::geodesic::FreeMap;
 use super::metrics::TrialResult;
+use super::plot::{Layouts, PathPlot};
 use super::protocol::Protocol;
 use super::report::Summary;
 use super::run::{drive, progress_bar, Scene, TrialEnv, TrialSetup};
@@ -334,13 +335,14 @@ impl Policy for Walked {
 /// Evaluates `policy` on each quadruped of `robots` under `protocol` (goals, reference speeds
 /// and tolerance from `task`), walked by the policy of the robot's size class from `walkers`:
 /// locomotion policies for a modular `policy`, the navigation experts themselves for
-/// `LegPolicy::Experts`.
+/// `LegPolicy::Experts`. Each robot's first trials' paths go to `plot` when given.
 pub fn evaluate_legs(
     task: &TaskConfig,
     protocol: &Protocol,
     robots: &[(String, LegRobot)],
     policy: LegPolicy,
     walkers: &mut [LocoPolicy],
+    mut plot: Option<&mut PathPlot>,
 ) -> Result<Vec<Summary>> {
     let experts = matches!(policy, LegPolicy::Experts(_));
     let mut walked;
@@ -417,8 +419,11 @@ pub fn evaluate_legs(
             tolerance: task.goal_tolerance,
             truth: Some(&rasters),
         };
-        let (results, _) = drive(&mut trials, &scene, policy, &bar);
+        let (results, paths) = drive(&mut trials, &scene, policy, &bar);
         bar.finish_and_clear();
+        if let Some(plot) = plot.as_deref_mut() {
+            plot.add(Layouts::Legged(grid.clone()), &policy.name(), name, paths);
+        }
         summaries.push(Summary::new(
             &policy.name(),
             name,

@@ -18,7 +18,7 @@ pub use geodesic::FreeMap;
 pub use legs::{evaluate_legs, LegPolicy, LegRobot};
 pub use metrics::{spl, success_rate, TrialResult};
 pub use oracle::Oracle;
-pub use plot::PathPlot;
+pub use plot::{Layouts, PathPlot};
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
 pub use report::{level_table, table, Summary};
 pub use tracking::{size_class, track, Tracking, TrackingSpec};
@@ -58,7 +58,12 @@ pub fn evaluate(
             t0.elapsed().as_secs_f64(),
         ));
         if let Some(plot) = plot.as_deref_mut() {
-            plot.add(&grid, &policy.name(), name, robot_paths);
+            plot.add(
+                Layouts::Wheeled(grid.clone()),
+                &policy.name(),
+                name,
+                robot_paths,
+            );
         }
     }
     Ok(summaries)

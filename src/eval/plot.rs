@@ -3,16 +3,18 @@
 //! names the robot, trial, layout and level, marks the start (open circle), the goal (cross)
 //! with its tolerance circle, where each contact began (triangles) and where each policy's
 //! trial ended (filled dot: green on success, red not), and lists each policy's outcome. A
-//! legend under the grid names the colours and marks.
+//! legend under the grid names the colours and marks. Wheeled layouts are drawn in grey with
+//! each obstacle's outline, the quadrupeds' hard terrains in colour by height, with a scale.
 
 use super::run::{Path, PLOTTED};
 use crate::config::WheelConfig;
 use crate::draw::{
-    canvas, circle, draw_failed, draw_field, field_grey, field_panel, font, legend, to_pixels,
-    Swatch, BOX_COLOUR, CYLINDER_COLOUR, PYRAMID_COLOUR,
+    canvas, circle, colour_scale, draw_failed, draw_field, draw_heights, draw_obstacles,
+    field_grey, field_panel, font, heat, legend, to_pixels, Swatch, BOX_COLOUR, CYLINDER_COLOUR,
+    PYRAMID_COLOUR,
 };
 use crate::error::Result;
-use crate::terrain::TerrainGrid;
+use crate::terrain::{HardGrid, TerrainGrid};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::sync::Arc;
@@ -28,10 +30,19 @@ const PALETTE: [RGBColor; 6] = [
     RGBColor(227, 119, 194),
 ];
 
-/// The paths that `evaluate` recorded, by policy and robot, and the layouts they ran on.
+/// The layouts a robot's trials ran on.
+#[derive(Clone)]
+pub enum Layouts {
+    Wheeled(Arc<TerrainGrid>),
+    Legged(Arc<HardGrid>),
+}
+
+/// The paths that `evaluate` and `evaluate_legs` recorded, by policy and robot, and the
+/// layouts they ran on.
 #[derive(Default)]
 pub struct PathPlot {
-    grid: Option<Arc<TerrainGrid>>,
+    /// By robot index.
+    layouts: Vec<Layouts>,
     tolerance: f32,
     control_dt: f32,
     policies: Vec<String>,
@@ -57,20 +68,41 @@ impl PathPlot {
         }
     }
 
-    /// Keeps `paths` of `policy` on `robot`, run on `grid`'s layouts.
-    pub fn add(&mut self, grid: &Arc<TerrainGrid>, policy: &str, robot: &str, paths: Vec<Path>) {
-        self.grid.get_or_insert_with(|| grid.clone());
+    /// Keeps `paths` of `policy` on `robot`, run on `layouts`.
+    pub fn add(&mut self, layouts: Layouts, policy: &str, robot: &str, paths: Vec<Path>) {
         let p = index_of(&mut self.policies, policy);
         let r = index_of(&mut self.robots, robot);
+        if r == self.layouts.len() {
+            self.layouts.push(layouts);
+        }
         self.paths.push((p, r, paths));
+    }
+
+    /// The range of the ground heights of the hard-terrain layouts that panels show, m.
+    fn height_range(&self) -> Option<(f32, f32)> {
+        let heights = self
+            .paths
+            .iter()
+            .flat_map(|(_, r, paths)| match &self.layouts[*r] {
+                Layouts::Legged(grid) => paths
+                    .iter()
+                    .flat_map(|p| grid.fields[p.result.layout].raster.height.iter().copied())
+                    .collect(),
+                Layouts::Wheeled(_) => Vec::new(),
+            });
+        let (lo, hi) = heights.fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), h| {
+            (lo.min(h), hi.max(h))
+        });
+        (lo <= hi).then_some((lo, hi.max(lo + 1e-3)))
     }
 
     /// Draws the grid into the PNG `out`.
     pub fn draw(&self, out: &std::path::Path) -> Result<()> {
         let fail = draw_failed(out, "plot");
-        let Some(grid) = &self.grid else {
+        if self.layouts.is_empty() {
             return Ok(());
-        };
+        }
+        let heights = self.height_range();
         let rows = self.robots.len().max(1);
         let width = PANEL * PLOTTED as u32;
         let root =
@@ -85,20 +117,21 @@ impl PathPlot {
         let areas = panels.split_evenly((rows, PLOTTED));
         for (k, area) in areas.iter().enumerate() {
             let (robot, column) = (k / PLOTTED, k % PLOTTED);
-            self.draw_panel(area, grid, robot, column)
+            self.draw_panel(area, robot, column, heights)
                 .map_err(|e| fail(&e))?;
         }
-        self.draw_key(&key).map_err(|e| fail(&e))?;
+        self.draw_key(&key, heights).map_err(|e| fail(&e))?;
         root.present().map_err(|e| fail(&e))
     }
 
-    /// The `column`-th trial of `robot` with every policy's path on it.
+    /// The `column`-th trial of `robot` with every policy's path on it; hard terrains in
+    /// `heat` over `heights`.
     fn draw_panel<'a>(
         &self,
         area: &crate::draw::Area<'a>,
-        grid: &TerrainGrid,
         robot: usize,
         column: usize,
+        heights: Option<(f32, f32)>,
     ) -> std::result::Result<(), String> {
         let runs: Vec<(usize, &Path)> = self
             .paths
@@ -109,15 +142,32 @@ impl PathPlot {
         let Some(&(_, first)) = runs.first() else {
             return Ok(());
         };
-        let field = &grid.subfields[first.result.layout];
-        let caption = format!(
-            "{}, trial {}: layout {}, level {}",
-            self.robots[robot], first.trial, first.result.layout, first.result.level
+        let (layout, level) = (first.result.layout, first.result.level);
+        let head = format!(
+            "{}, trial {}: layout {layout}",
+            self.robots[robot], first.trial
         );
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
-        let (plot, dims) = field_panel(area, field.size(), &caption).map_err(e)?;
-        draw_field(&plot, field, dims).map_err(e)?;
-        let to_px = to_pixels(field.size(), dims);
+        let (plot, size) = match &self.layouts[robot] {
+            Layouts::Wheeled(grid) => {
+                let field = &grid.subfields[layout];
+                let caption = format!("{head}, level {level}");
+                let (plot, dims) = field_panel(area, field.size(), &caption).map_err(e)?;
+                draw_field(&plot, field, dims).map_err(e)?;
+                (plot, (field.size(), dims))
+            }
+            Layouts::Legged(grid) => {
+                let field = &grid.fields[layout];
+                let r = &field.raster;
+                let caption = format!("{head}, {:?} level {level}", field.kind);
+                let (plot, dims) = field_panel(area, r.size(), &caption).map_err(e)?;
+                let (lo, hi) = heights.unwrap_or((0.0, 1.0));
+                draw_heights(&plot, r, dims, |h| heat((h - lo) / (hi - lo))).map_err(e)?;
+                draw_obstacles(&plot, &field.obstacles, &to_pixels(r.size(), dims)).map_err(e)?;
+                (plot, (r.size(), dims))
+            }
+        };
+        let to_px = to_pixels(size.0, size.1);
         let (gx, gy) = first.goal;
         let ring = circle((gx, gy), self.tolerance, &to_px);
         plot.draw(&PathElement::new(ring, BLACK.stroke_width(1)))
@@ -168,8 +218,13 @@ impl PathPlot {
         Ok(())
     }
 
-    /// The legend row: the policies' colours, then the marks.
-    fn draw_key<'a>(&self, key: &crate::draw::Area<'a>) -> std::result::Result<(), String> {
+    /// The legend rows: the policies' colours, the marks, then the grounds (with a scale of
+    /// `heights` where hard terrains were drawn).
+    fn draw_key<'a>(
+        &self,
+        key: &crate::draw::Area<'a>,
+        heights: Option<(f32, f32)>,
+    ) -> std::result::Result<(), String> {
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
         let policies: Vec<(Swatch, &str)> = self
             .policies
@@ -191,6 +246,17 @@ impl PathPlot {
             ],
         )
         .map_err(e)?;
+        if let Some(range) = heights {
+            let x = key.dim_in_pixel().0 as i32 - 150;
+            colour_scale(key, (x, 24), (16, 60), range, "m", "ground height", heat).map_err(e)?;
+        }
+        if !self
+            .layouts
+            .iter()
+            .any(|l| matches!(l, Layouts::Wheeled(_)))
+        {
+            return Ok(());
+        }
         legend(
             key,
             (12, 72),

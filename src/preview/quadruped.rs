@@ -11,8 +11,8 @@
 use super::{Sensors, RAY_COLOUR};
 use crate::config::QuadrupedConfig;
 use crate::draw::{
-    canvas, colour_scale, draw_failed, draw_heights, draw_obstacles, field_panel, font, legend,
-    to_pixels, Area, DrawResult, Swatch,
+    canvas, colour_scale, draw_failed, draw_heights, draw_obstacles, field_panel, font, heat,
+    legend, to_pixels, Area, DrawResult, Swatch,
 };
 use crate::embodiment::{
     is_front, named_quadruped, sample_quadruped, side, LegLayout, QuadrupedBody, LEGS,
@@ -175,17 +175,6 @@ pub fn draw_side(body: &QuadrupedBody, name: &str, out: &Path, px: i32) -> Resul
     legend(&key, (8, 14), &SIDE_KEY[..2]).map_err(|e| fail(&e))?;
     legend(&key, (8, 40), &SIDE_KEY[2..]).map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))
-}
-
-fn heat(t: f32) -> RGBColor {
-    let t = t.clamp(0.0, 1.0);
-    let (r, g, b) = if t < 0.5 {
-        (0.0, 2.0 * t, 1.0 - 2.0 * t)
-    } else {
-        (2.0 * t - 1.0, 2.0 - 2.0 * t, 0.0)
-    };
-    let mix = |c: f32| (90.0 + 150.0 * c) as u8;
-    RGBColor(mix(r), mix(g), mix(b))
 }
 
 /// Env `i`'s field in `panel` under `caption`, heights in `heat` over `(lo, hi)` m, with the
