@@ -76,6 +76,27 @@ fn a_run_writes_its_folder_and_resumes_from_its_checkpoint() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("on jackal: 4 trials"), "{out}");
+
+    // A warm-started run, resumed, still names the policy it started from.
+    let warm = dir.join("warm");
+    let warm_s = warm.to_string_lossy().into_owned();
+    let ckpt_s = ckpt.to_string_lossy().into_owned();
+    let mut args = vec!["train-expert", "--config", &cfg, "--out", &warm_s];
+    let (code, _, err) = xnav(&[&args[..], &["--iterations", "1", "--init", &ckpt_s]].concat());
+    assert_eq!(code, 0, "{err}");
+    let first = warm.join("checkpoints/iter_000001.safetensors");
+    let first = first.to_string_lossy().into_owned();
+    args.extend(["--iterations", "2", "--resume", &first]);
+    let (code, _, err) = xnav(&args);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(warm.join("provenance.json")).unwrap();
+    let provenance: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        provenance["warm_start"]["from"].as_str(),
+        Some(ckpt_s.as_str()),
+        "{text}"
+    );
+    assert_eq!(provenance["warm_start"]["iteration"], 2, "{text}");
 }
 
 /// The rows of a run's `metrics.csv`, each checked whole: as many cells as the header, every

@@ -48,6 +48,10 @@ pub struct ResumeState {
     pub levels: Vec<usize>,
     /// The position of the sampling stream, as a decimal string (a u128).
     pub rng_word_pos: String,
+    /// The policy the run was warm-started from and its iteration (`Trainer::warm_start`),
+    /// so that a resumed leg's provenance still names it.
+    #[serde(default)]
+    pub warm_start: Option<(String, usize)>,
 }
 
 pub struct Trainer<C: TrainTask> {
@@ -210,6 +214,7 @@ impl<C: TrainTask> Trainer<C> {
             wall_s,
             levels: self.levels.clone(),
             rng_word_pos: self.rng.get_word_pos().to_string(),
+            warm_start: self.warm_start.clone(),
         }
     }
 
@@ -237,6 +242,7 @@ impl<C: TrainTask> Trainer<C> {
         self.iteration = state.iteration;
         self.env_steps = state.env_steps;
         self.env.set_exploration(state.exploration);
+        self.warm_start.clone_from(&state.warm_start);
         if let Ok(pos) = state.rng_word_pos.parse::<u128>() {
             self.rng.set_word_pos(pos);
         }
