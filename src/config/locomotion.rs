@@ -108,6 +108,19 @@ pub struct LocoRewardConfig {
     pub soft_limit: f32,
     pub gait: f32,
     pub only_positive: bool,
+    /// Swing-foot clearance (`task::locomotion::feet_clearance`); off when the table is
+    /// absent, as in the policies trained before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feet_clearance: Option<FeetClearanceConfig>,
+}
+
+/// Walk These Ways' swing-height tracking: each swinging foot is asked to rise along the gait
+/// clock to `height` × the body's standing height over the ground under it.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeetClearanceConfig {
+    pub weight: f32,
+    pub height: f32,
 }
 
 /// legged_gym's terrain curriculum: at an episode's end a body that walked farther than
@@ -161,6 +174,10 @@ impl Validate for LocoConfig {
             c.within(key, w, -1000.0, 0.0);
         }
         c.within("reward.soft_limit", r.soft_limit, 0.1, 1.0);
+        if let Some(f) = &r.feet_clearance {
+            c.within("reward.feet_clearance.weight", f.weight, -1000.0, 0.0);
+            c.within("reward.feet_clearance.height", f.height, 0.0, 1.0);
+        }
         c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
         c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);
         self.policy.check(c);

@@ -783,10 +783,11 @@ impl Slot {
         let inv = pose.rotation.inverse();
         let (v, w) = self.sim.base_velocity();
         let js = self.sim.joint_state();
-        let contact: [bool; LEGS] = std::array::from_fn(|leg| {
+        let foot_clearance: [f32; LEGS] = std::array::from_fn(|leg| {
             let f = self.sim.foot_position(leg);
-            f.z - raster.height_at(f.x, f.y) < b.foot_radius + CONTACT_SLACK
+            f.z - raster.height_at(f.x, f.y) - b.foot_radius
         });
+        let contact = foot_clearance.map(|c| c < CONTACT_SLACK);
         let mut first_contact = [false; LEGS];
         let air_time = self.air_time;
         for leg in 0..LEGS {
@@ -820,6 +821,8 @@ impl Slot {
             air_time: air_time.map(|a| a + dt),
             stance: std::array::from_fn(|leg| self.clock(leg) <= 0.0),
             swing_s: 0.5 / self.frequency,
+            foot_clearance,
+            swing: std::array::from_fn(|leg| self.clock(leg).max(0.0)),
             dt,
         };
         self.qd_last = js.qd;

@@ -39,6 +39,10 @@ pub struct LocoState {
     pub stance: [bool; LEGS],
     /// The gait clock's swing time, half its period, s.
     pub swing_s: f32,
+    /// Per foot: its lowest point's height over the ground under it, m, and the clock's
+    /// swing phase, max(0, sin 2π(φ + offset)): 0 in stance, rising to 1 mid-swing.
+    pub foot_clearance: [f32; LEGS],
+    pub swing: [f32; LEGS],
     pub dt: f32,
 }
 
@@ -143,6 +147,20 @@ pub fn gait(s: &LocoState, zero_below: f32) -> f32 {
     hits as f32 / LEGS as f32
 }
 
+/// Σ swing · (clearance − h · swing)² over the feet while the command moves the body, with
+/// h = `height` × the standing height: each swinging foot follows the clock up to h and back
+/// (Walk These Ways' `_reward_feet_clearance_cmd_linear`, its target a share of the body's
+/// height here so that one value fits every body of a class).
+pub fn feet_clearance(s: &LocoState, zero_below: f32, height: f32) -> f32 {
+    if !moving(s, zero_below) {
+        return 0.0;
+    }
+    let h = height * s.height_target;
+    (0..LEGS)
+        .map(|f| s.swing[f] * square(s.foot_clearance[f] - h * s.swing[f]))
+        .sum()
+}
+
 /// The step's reward, and its linear tracking kernel (the task score an episode averages).
 pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32) {
     let lin = tracking_lin_vel(s, w.tracking_sigma);
@@ -158,7 +176,10 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
         + w.collision * collision(s)
         + w.feet_air_time * feet_air_time(s, zero_below)
         + w.dof_pos_limits * dof_pos_limits(s, w.soft_limit)
-        + w.gait * gait(s, zero_below);
+        + w.gait * gait(s, zero_below)
+        + w.feet_clearance
+            .as_ref()
+            .map_or(0.0, |f| f.weight * feet_clearance(s, zero_below, f.height));
     let r = sum * s.dt;
     (if w.only_positive { r.max(0.0) } else { r }, lin)
 }
@@ -298,6 +319,22 @@ mod tests {
         assert_eq!(gait(&s, 0.2), 0.75);
         s.contact = [true; LEGS];
         assert_eq!(gait(&s, 0.2), 1.0);
+    }
+
+    /// A swinging foot at the clock's height costs nothing, one dragged along the ground
+    /// costs swing · (h · swing)², and a body told to stand is not asked.
+    #[test]
+    fn clearance_follows_the_clock_while_moving() {
+        let mut s = standing();
+        s.command = [0.5, 0.0, 0.0];
+        s.swing = [1.0, 0.0, 0.0, 0.5];
+        s.foot_clearance = [0.06, 0.0, 0.0, 0.03];
+        assert!(feet_clearance(&s, 0.2, 0.2).abs() < 1e-9);
+        s.foot_clearance = [0.0; LEGS];
+        let want = 1.0 * 0.06f32.powi(2) + 0.5 * 0.03f32.powi(2);
+        assert!((feet_clearance(&s, 0.2, 0.2) - want).abs() < 1e-7);
+        s.command = [0.0; 3];
+        assert_eq!(feet_clearance(&s, 0.2, 0.2), 0.0);
     }
 
     /// The shipped weights pay a body tracking its command while standing level, and clip a
