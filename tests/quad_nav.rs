@@ -167,9 +167,9 @@ fn the_navigation_table_goes_with_the_navigation_expert_only() {
 
 /// A navigation expert walks its trials from the goal in its own row: the shipped small
 /// locomotion policy widened onto the navigation rows (iteration 0 of a warm start, which walks
-/// the route command) takes A1 to some of its goals on the first layouts, and each success
-/// ends within the tolerance, and the trials' paths draw as `--plot` draws them; a large robot
-/// has no expert among those loaded.
+/// the route command) takes A1 to some of its goals on the first layouts, each success ends
+/// within the tolerance, the figures split by terrain kind, and the trials' paths draw as
+/// `--plot` draws them; a large robot has no expert among those loaded.
 #[test]
 fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
     use std::sync::Arc;
@@ -209,6 +209,14 @@ fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
     assert_eq!((s.policy.as_str(), s.trials + s.infeasible), ("expert", 24));
     assert!(s.sr > 0.0, "no goal reached: {s:?}");
     assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    // Even layouts are obstacle fields on rough ground, odd ones the hard terrains in turn.
+    let kinds: usize = s.per_kind.values().map(|k| k.trials).sum();
+    assert_eq!(kinds, s.trials, "{:?}", s.per_kind);
+    assert!(
+        s.per_kind.contains_key("rough_obstacles") && s.per_kind.len() >= 4,
+        "{:?}",
+        s.per_kind
+    );
     let png = stem.with_extension("png");
     plot.draw(&png).unwrap();
     let bytes = std::fs::read(&png).unwrap();

@@ -11,8 +11,8 @@ use xnav::embodiment::{
 };
 use xnav::env::RaySource;
 use xnav::eval::{
-    evaluate, evaluate_legs, level_table, size_class, table, CameraChoice, LegPolicy, LegRobot,
-    Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
+    evaluate, evaluate_legs, kind_table, level_table, size_class, table, CameraChoice, LegPolicy,
+    LegRobot, Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
 };
 use xnav::policy::expert::SHIPPED;
 use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy};
@@ -218,6 +218,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     for s in &summaries {
         print!("\n{}", level_table(s));
+        print!("{}", kind_table(s));
     }
     if let Some(path) = &args.json {
         let doc = json!({

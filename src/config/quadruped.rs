@@ -151,6 +151,21 @@ pub enum TerrainKind {
     RoughObstacles,
 }
 
+impl TerrainKind {
+    /// Its name in the configuration files.
+    pub fn name(self) -> &'static str {
+        match self {
+            TerrainKind::Flat => "flat",
+            TerrainKind::Obstacles => "obstacles",
+            TerrainKind::StairsUp => "stairs_up",
+            TerrainKind::StairsDown => "stairs_down",
+            TerrainKind::Blocks => "blocks",
+            TerrainKind::Rough => "rough",
+            TerrainKind::RoughObstacles => "rough_obstacles",
+        }
+    }
+}
+
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct HardTerrainConfig {

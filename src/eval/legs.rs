@@ -294,6 +294,7 @@ fn draw_trials(
                 trial: t,
                 layout,
                 level: field.level,
+                kind: Some(field.kind),
                 geodesic,
                 ..TrialResult::default()
             },

@@ -3,6 +3,7 @@
 //! time to goal and path length.
 
 use super::failure::TrialClass;
+use crate::config::TerrainKind;
 use serde::Serialize;
 
 /// One trial's outcome.
@@ -11,6 +12,8 @@ pub struct TrialResult {
     pub trial: usize,
     pub layout: usize,
     pub level: usize,
+    /// The layout's terrain kind (the quadrupeds' trials; none on wheels).
+    pub kind: Option<TerrainKind>,
     pub success: bool,
     /// Geodesic shortest path ℓ and the path driven p, m.
     pub geodesic: f32,

@@ -20,7 +20,7 @@ pub use metrics::{spl, success_rate, TrialResult};
 pub use oracle::Oracle;
 pub use plot::{Layouts, PathPlot};
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
-pub use report::{level_table, table, Summary};
+pub use report::{kind_table, level_table, table, KindFigures, Summary};
 pub use tracking::{size_class, track, Tracking, TrackingSpec};
 
 use crate::config::WheelConfig;

@@ -39,6 +39,33 @@ pub struct Summary {
     /// Trials left out because no start and goal with a path for this robot were found.
     pub infeasible: usize,
     pub wall_s: f64,
+    /// Per terrain kind of the layouts (the quadrupeds' trials; empty on wheels).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub per_kind: BTreeMap<&'static str, KindFigures>,
+}
+
+/// SR, SPL and fall rate over one terrain kind's trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct KindFigures {
+    pub trials: usize,
+    pub sr: f64,
+    pub spl: f64,
+    pub fall_rate: f64,
+}
+
+impl KindFigures {
+    fn new(results: &[TrialResult]) -> Self {
+        KindFigures {
+            trials: results.len(),
+            sr: success_rate(results),
+            spl: spl(results),
+            fall_rate: fall_rate(results),
+        }
+    }
+}
+
+fn fall_rate(results: &[TrialResult]) -> f64 {
+    mean(results.iter().map(|r| r.fell as u8 as f64))
 }
 
 impl Summary {
@@ -50,8 +77,12 @@ impl Summary {
         wall_s: f64,
     ) -> Self {
         let mut levels: BTreeMap<usize, Vec<TrialResult>> = BTreeMap::new();
+        let mut kinds: BTreeMap<&'static str, Vec<TrialResult>> = BTreeMap::new();
         for r in results {
             levels.entry(r.level).or_default().push(r.clone());
+            if let Some(kind) = r.kind {
+                kinds.entry(kind.name()).or_default().push(r.clone());
+            }
         }
         let successes: Vec<f64> = results
             .iter()
@@ -74,10 +105,14 @@ impl Summary {
             path_length_m: mean(results.iter().map(|r| r.path_length as f64)),
             geodesic_m: mean(results.iter().map(|r| r.geodesic as f64)),
             out_of_bounds: results.iter().filter(|r| r.out_of_bounds).count(),
-            fall_rate: mean(results.iter().map(|r| r.fell as u8 as f64)),
+            fall_rate: fall_rate(results),
             time_to_fall_s: median(results.iter().filter_map(|r| r.time_to_fall)),
             infeasible,
             wall_s,
+            per_kind: kinds
+                .iter()
+                .map(|(k, r)| (*k, KindFigures::new(r)))
+                .collect(),
         }
     }
 }
@@ -114,6 +149,29 @@ pub fn level_table(s: &Summary) -> String {
             out += &format!(" {:>w$.1}", 100.0 * shares[&c], w = width(c));
         }
         out += "\n";
+    }
+    out
+}
+
+/// A row per terrain kind of the layouts: trials, SR (%), SPL and falls (%); empty where the
+/// trials carry no kind (wheels).
+pub fn kind_table(s: &Summary) -> String {
+    if s.per_kind.is_empty() {
+        return String::new();
+    }
+    let mut out = format!("{} on {}, per terrain kind\n", s.policy, s.robot);
+    out += &format!(
+        "{:<16} {:>6} {:>6} {:>6} {:>7}\n",
+        "kind", "trials", "SR %", "SPL", "falls %"
+    );
+    for (kind, k) in &s.per_kind {
+        out += &format!(
+            "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1}\n",
+            k.trials,
+            100.0 * k.sr,
+            k.spl,
+            100.0 * k.fall_rate
+        );
     }
     out
 }
