@@ -209,6 +209,7 @@ fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
     assert_eq!((s.policy.as_str(), s.trials + s.infeasible), ("expert", 24));
     assert!(s.sr > 0.0, "no goal reached: {s:?}");
     assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    assert!(s.fell_after_arrival <= s.fall_rate, "{s:?}");
     // Even layouts are obstacle fields on rough ground, odd ones the hard terrains in turn.
     let kinds: usize = s.per_kind.values().map(|k| k.trials).sum();
     assert_eq!(kinds, s.trials, "{:?}", s.per_kind);

@@ -1,5 +1,6 @@
 //! The quadruped commands: `xnav bench sim --robot quadruped`, `xnav preview --quadruped`,
-//! `xnav preview --robot NAME --side` and `xnav robots`, and their one-line errors.
+//! `xnav preview --robot NAME --side`, `xnav robots` and `xnav eval --policy quad-expert`, and
+//! their one-line errors.
 
 mod common;
 
@@ -103,4 +104,33 @@ fn robots_lists_the_named_quadrupeds() {
     ] {
         assert!(out.contains(line), "`{line}` missing from:\n{out}");
     }
+}
+
+/// `--policy quad-expert` runs the shipped small expert on a small robot, and a large robot,
+/// whose expert is not shipped, gets one line naming what to train.
+#[test]
+fn quad_expert_runs_the_shipped_small_expert_and_names_the_missing_large_one() {
+    let (code, out, err) = xnav(&[
+        "eval",
+        "--robot",
+        "a1",
+        "--policy",
+        "quad-expert",
+        "--trials",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("quad-expert on a1: 2 trials"), "{out}");
+    assert!(out.contains("per terrain kind"), "{out}");
+    let (code, _, err) = xnav(&[
+        "eval",
+        "--robot",
+        "anymal_b",
+        "--policy",
+        "quad-expert",
+        "--trials",
+        "2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    one_line_error(&err, &["quad_large", "large quadruped navigation expert"]);
 }

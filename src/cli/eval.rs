@@ -212,7 +212,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!(
             "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, fall rate {:.3}{}, {} infeasible, {:.0} s",
             s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.fall_rate,
-            s.time_to_fall_s.map_or(String::new(), |t| format!(" (median {t:.1} s in)")),
+            s.time_to_fall_s.map_or(String::new(), |t| format!(
+                " (median {t:.1} s in; {:.3} after reaching the goal)",
+                s.fell_after_arrival
+            )),
             s.infeasible, s.wall_s
         );
     }

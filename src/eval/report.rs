@@ -36,6 +36,9 @@ pub struct Summary {
     /// time into the trial at which they fell, s.
     pub fall_rate: f64,
     pub time_to_fall_s: Option<f64>,
+    /// The share of trials that fell after having come within the goal tolerance (a fall
+    /// while stopping or standing at the goal).
+    pub fell_after_arrival: f64,
     /// Trials left out because no start and goal with a path for this robot were found.
     pub infeasible: usize,
     pub wall_s: f64,
@@ -107,6 +110,11 @@ impl Summary {
             out_of_bounds: results.iter().filter(|r| r.out_of_bounds).count(),
             fall_rate: fall_rate(results),
             time_to_fall_s: median(results.iter().filter_map(|r| r.time_to_fall)),
+            fell_after_arrival: mean(
+                results
+                    .iter()
+                    .map(|r| (r.fell && r.time_to_goal.is_some()) as u8 as f64),
+            ),
             infeasible,
             wall_s,
             per_kind: kinds
