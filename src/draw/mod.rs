@@ -42,8 +42,12 @@ pub fn field_panel<'a>(
     size: f32,
     caption: &str,
 ) -> std::result::Result<(Area<'a>, (i32, i32)), DrawError<'a>> {
+    // A caption wider than the panel is set smaller rather than cut off.
+    let fits = area
+        .estimate_text_size(caption, &font(15))
+        .is_ok_and(|(w, _)| w + 8 <= area.dim_in_pixel().0);
     let mut chart = ChartBuilder::on(area)
-        .caption(caption, font(15))
+        .caption(caption, font(if fits { 15 } else { 12 }))
         .margin(4)
         .margin_right(24)
         .x_label_area_size(34)

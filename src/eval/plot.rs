@@ -159,7 +159,7 @@ impl PathPlot {
             Layouts::Legged(grid) => {
                 let field = &grid.fields[layout];
                 let r = &field.raster;
-                let caption = format!("{head}, {:?} level {level}", field.kind);
+                let caption = format!("{head}, {} level {level}", field.kind.name());
                 let (plot, dims) = field_panel(area, r.size(), &caption).map_err(e)?;
                 let (lo, hi) = heights.unwrap_or((0.0, 1.0));
                 draw_heights(&plot, r, dims, |h| heat((h - lo) / (hi - lo))).map_err(e)?;
