@@ -788,6 +788,7 @@ impl Slot {
             f.z - raster.height_at(f.x, f.y) - b.foot_radius
         });
         let contact = foot_clearance.map(|c| c < CONTACT_SLACK);
+        let clock: [f32; LEGS] = std::array::from_fn(|leg| self.clock(leg));
         let mut first_contact = [false; LEGS];
         let air_time = self.air_time;
         for leg in 0..LEGS {
@@ -819,10 +820,10 @@ impl Slot {
             contact,
             first_contact,
             air_time: air_time.map(|a| a + dt),
-            stance: std::array::from_fn(|leg| self.clock(leg) <= 0.0),
+            stance: clock.map(|c| c <= 0.0),
             swing_s: 0.5 / self.frequency,
             foot_clearance,
-            swing: std::array::from_fn(|leg| self.clock(leg).max(0.0)),
+            swing: clock.map(|c| c.max(0.0)),
             dt,
         };
         self.qd_last = js.qd;
