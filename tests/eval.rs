@@ -8,20 +8,12 @@ use common::xnav;
 use xnav::config::{DwaConfig, WheelConfig};
 use xnav::embodiment::{named, UrdfBody, WheeledShape};
 use xnav::env::RaySource;
-use xnav::eval::{
-    evaluate, CameraChoice, FreeMap, Oracle, Protocol, RobotChoice, TrialClass, LAYOUTS, MAX_STEPS,
-};
+use xnav::eval::{evaluate, CameraChoice, FreeMap, Oracle, Protocol, RobotChoice, TrialClass};
 use xnav::policy::Dwa;
 use xnav::terrain::{Obstacle, ObstacleShape, Raster};
 
 fn protocol(trials: usize) -> Protocol {
-    Protocol {
-        trials,
-        layouts: LAYOUTS,
-        max_steps: MAX_STEPS,
-        seed: 0,
-        camera: CameraChoice::Sim,
-    }
+    Protocol::new(trials, 0, CameraChoice::Sim)
 }
 
 #[test]

@@ -106,14 +106,14 @@ fn robots_lists_the_named_quadrupeds() {
     }
 }
 
-/// `--policy quad-expert` runs the shipped small expert on a small robot, and a large robot,
-/// whose expert is not shipped, gets one line naming what to train.
+/// `--policy quad-expert` runs the shipped expert of each robot's size class: the small one
+/// on A1, the large one on ANYmal B, in one command.
 #[test]
-fn quad_expert_runs_the_shipped_small_expert_and_names_the_missing_large_one() {
+fn quad_expert_runs_the_shipped_expert_of_each_size_class() {
     let (code, out, err) = xnav(&[
         "eval",
         "--robot",
-        "a1",
+        "a1,anymal_b",
         "--policy",
         "quad-expert",
         "--trials",
@@ -121,16 +121,6 @@ fn quad_expert_runs_the_shipped_small_expert_and_names_the_missing_large_one() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("quad-expert on a1: 2 trials"), "{out}");
+    assert!(out.contains("quad-expert on anymal_b: 2 trials"), "{out}");
     assert!(out.contains("per terrain kind"), "{out}");
-    let (code, _, err) = xnav(&[
-        "eval",
-        "--robot",
-        "anymal_b",
-        "--policy",
-        "quad-expert",
-        "--trials",
-        "2",
-    ]);
-    assert_eq!(code, 2, "{err}");
-    one_line_error(&err, &["quad_large", "large quadruped navigation expert"]);
 }

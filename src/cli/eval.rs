@@ -12,7 +12,7 @@ use xnav::embodiment::{
 use xnav::env::RaySource;
 use xnav::eval::{
     evaluate, evaluate_legs, kind_table, level_table, size_class, table, CameraChoice, LegPolicy,
-    LegRobot, Oracle, PathPlot, Protocol, RobotChoice, LAYOUTS, MAX_STEPS,
+    LegRobot, Oracle, PathPlot, Protocol, RobotChoice, Summary,
 };
 use xnav::policy::expert::SHIPPED;
 use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy};
@@ -130,10 +130,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             for name in &args.robot {
                 if let Some(leg) = leg_robot(name)? {
                     legs.push((name.clone(), leg));
-                } else if name == RANDOM_WHEELED {
-                    robots.push((name.clone(), RobotChoice::RandomWheeled));
                 } else {
-                    robots.push((name.clone(), RobotChoice::Named(named(name)?)));
+                    robots.push(wheeled_robot(name)?);
                 }
             }
         }
@@ -142,13 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(p) => xnav::config::load(p)?,
         None => DwaConfig::shipped(),
     };
-    let protocol = Protocol {
-        trials: args.trials as usize,
-        layouts: LAYOUTS,
-        max_steps: MAX_STEPS,
-        seed: args.seed,
-        camera: args.camera,
-    };
+    let protocol = Protocol::new(args.trials as usize, args.seed, args.camera);
     let mut summaries = Vec::new();
     let mut rays_used = Vec::new();
     let mut plot = args.plot.as_ref().map(|_| PathPlot::new(&cfg));
@@ -207,22 +199,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             plot.as_mut(),
         )?);
     }
-    print!("{}", table(&summaries));
-    for s in &summaries {
-        println!(
-            "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, fall rate {:.3}{}, {} infeasible, {:.0} s",
-            s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.fall_rate,
-            s.time_to_fall_s.map_or(String::new(), |t| format!(
-                " (median {t:.1} s in; {:.3} after reaching the goal)",
-                s.fell_after_arrival
-            )),
-            s.infeasible, s.wall_s
-        );
-    }
-    for s in &summaries {
-        print!("\n{}", level_table(s));
-        print!("{}", kind_table(s));
-    }
+    print_summaries(&summaries);
     if let Some(path) = &args.json {
         let doc = json!({
             "settings": {
@@ -247,6 +224,34 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The table, one line per policy and robot, and the per-level and per-kind tables.
+pub(super) fn print_summaries(summaries: &[Summary]) {
+    print!("{}", table(summaries));
+    for s in summaries {
+        println!(
+            "{} on {}: {} trials, SR {:.3}, SPL {:.3}, collisions/trial {:.2}, {} out of bounds, fall rate {:.3}{}, {} infeasible, {:.0} s",
+            s.policy, s.robot, s.trials, s.sr, s.spl, s.collisions_per_trial, s.out_of_bounds, s.fall_rate,
+            s.time_to_fall_s.map_or(String::new(), |t| format!(
+                " (median {t:.1} s in; {:.3} after reaching the goal)",
+                s.fell_after_arrival
+            )),
+            s.infeasible, s.wall_s
+        );
+    }
+    for s in summaries {
+        print!("\n{}", level_table(s));
+        print!("{}", kind_table(s));
+    }
+}
+
+/// The wheeled robot a `--robot` name means: a named one or random-wheeled.
+pub(super) fn wheeled_robot(name: &str) -> anyhow::Result<(String, RobotChoice)> {
+    if name == RANDOM_WHEELED {
+        return Ok((name.into(), RobotChoice::RandomWheeled));
+    }
+    Ok((name.into(), RobotChoice::Named(named(name)?)))
 }
 
 /// The size classes of `legs`, each once.

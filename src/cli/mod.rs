@@ -6,8 +6,11 @@ mod bench;
 mod curve;
 mod distill;
 mod eval;
+mod export;
 mod preview;
 mod robots;
+mod run;
+mod sim_robot;
 mod track;
 mod train;
 
@@ -39,6 +42,15 @@ enum Command {
     Distill(distill::Args),
     /// Evaluate a policy on robots with the paper's protocol: SR and SPL, table, JSON, plot.
     Eval(eval::Args),
+    /// Write a policy's network as ONNX (opset 17, the normaliser inside) with a JSON contract:
+    /// the observation layout with offsets and units, the action layout and what to do with it.
+    Export(export::Args),
+    /// Serve a policy to a real robot at 50 Hz over TCP (docs/protocol.md): depth images and
+    /// odometry in, (v, ω) out, with a stop when frames stop coming.
+    Run(run::Args),
+    /// Play a robot for a running `xnav run` with the simulator: the evaluation's trials over
+    /// the protocol, SR and SPL as `xnav eval` prints them.
+    SimRobot(sim_robot::Args),
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
     /// Measure how closely a quadruped locomotion policy follows forward velocity commands on
@@ -70,6 +82,9 @@ pub fn main() -> ExitCode {
         Command::Curve(args) => curve::run(args),
         Command::Track(args) => track::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Export(args) => export::run(args),
+        Command::Run(args) => run::run(args),
+        Command::SimRobot(args) => sim_robot::run(args),
         Command::TrainExpert(args) => train::run(args),
         Command::Distill(args) => distill::run(args),
     };

@@ -328,6 +328,12 @@ impl VecEnv {
         &self.slots[i].episode
     }
 
+    /// Env `i`'s depth image of its last observation, where it renders one
+    /// (`RaySource::RenderedCamera`).
+    pub fn depth_image(&self, i: usize) -> Option<crate::policy::DepthImage<'_>> {
+        self.slots[i].depth_image()
+    }
+
     /// The horizontal origin of env `i`'s rays (its camera) in subfield coordinates.
     pub fn ray_origin(&self, i: usize) -> (f32, f32) {
         let s = &self.slots[i];

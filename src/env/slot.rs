@@ -371,6 +371,17 @@ impl Slot {
         info
     }
 
+    /// The depth image of the last observation, where the camera renders one.
+    pub fn depth_image(&self) -> Option<crate::policy::DepthImage<'_>> {
+        match &self.camera {
+            Some(Camera::Rendered { camera, depth, .. }) => Some(crate::policy::DepthImage {
+                camera: &camera.spec,
+                depth,
+            }),
+            _ => None,
+        }
+    }
+
     /// The camera's horizontal position and the heading, for a base at `pose`.
     pub fn ray_pose(&self, (x, y, yaw): (f32, f32, f32)) -> (f32, f32, f32) {
         let (s, c) = yaw.sin_cos();

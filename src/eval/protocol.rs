@@ -47,6 +47,18 @@ pub struct Protocol {
 }
 
 impl Protocol {
+    /// The paper's protocol (`LAYOUTS` held-out layouts, trials of at most `MAX_STEPS`) with
+    /// `trials` trials from `seed`, the robots carrying `camera`.
+    pub fn new(trials: usize, seed: u64, camera: CameraChoice) -> Self {
+        Protocol {
+            trials,
+            layouts: LAYOUTS,
+            max_steps: MAX_STEPS,
+            seed,
+            camera,
+        }
+    }
+
     /// The simulation configuration trials run under: episodes of `max_steps`, nominal
     /// dynamics (friction 1, no added mass, no delay, no action noise); sensor noise stays as
     /// configured.

@@ -9,7 +9,7 @@ use super::metrics::TrialResult;
 use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
 use crate::obs::SensorLayout;
-use crate::policy::{Embodiment, Policy, Truth};
+use crate::policy::{DepthImage, Embodiment, Policy, Truth};
 use crate::task::{at_rest, Outcome, SETTLE_STEPS};
 use crate::terrain::{Raster, TerrainGrid};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -27,6 +27,10 @@ pub trait TrialEnv {
     fn velocity(&self, i: usize) -> (f32, f32, f32);
     /// Ends env `i`'s trial (it is no longer stepped).
     fn finish(&mut self, i: usize);
+    /// Env `i`'s depth image of its last observation, where its camera renders one.
+    fn depth_image(&self, _i: usize) -> Option<DepthImage<'_>> {
+        None
+    }
 }
 
 impl TrialEnv for VecEnv {
@@ -59,6 +63,10 @@ impl TrialEnv for VecEnv {
         if !self.is_finished(i) {
             VecEnv::finish(self, i)
         }
+    }
+
+    fn depth_image(&self, i: usize) -> Option<DepthImage<'_>> {
+        VecEnv::depth_image(self, i)
     }
 }
 
@@ -183,6 +191,10 @@ pub fn drive(
                 goals: &goals,
                 poses: &last,
             });
+        }
+        if policy.reads_images() {
+            let images: Vec<_> = (0..n).map(|i| env.depth_image(i)).collect();
+            policy.see_images(&images);
         }
         policy.act(env.layout(), env.obs(), &live, &mut actions);
         env.step(&actions);

@@ -68,6 +68,11 @@ impl ActorCritic {
         }
     }
 
+    /// The actor network, whose output is the Gaussian's mean (for `export`).
+    pub fn actor(&self) -> &Mlp {
+        &self.actor
+    }
+
     /// V(o), `[n, 1]`.
     pub fn value(&self, obs: Tensor<2>) -> Tensor<2> {
         self.critic.forward(obs)

@@ -49,6 +49,11 @@ impl Mlp {
         self
     }
 
+    /// Its linear layers, first to last, and the activation between them (for `export`).
+    pub fn parts(&self) -> (&[Linear], &Activation) {
+        (&self.layers, &self.activation)
+    }
+
     pub fn forward(&self, mut x: Tensor<2>) -> Tensor<2> {
         let last = self.layers.len() - 1;
         for (i, layer) in self.layers.iter().enumerate() {

@@ -20,13 +20,13 @@ const EMBEDDING_STD: f64 = 0.02;
 
 #[derive(Module, Debug)]
 pub struct NavAct {
-    encoder: Linear,
+    pub(crate) encoder: Linear,
     /// Positional embeddings of the memory, `[1, S_o, d]`.
-    memory_pos: Param<Tensor<3>>,
+    pub(crate) memory_pos: Param<Tensor<3>>,
     /// The action queries, `[1, S_a, d]`.
-    queries: Param<Tensor<3>>,
-    decoder: TransformerDecoder,
-    head: Linear,
+    pub(crate) queries: Param<Tensor<3>>,
+    pub(crate) decoder: TransformerDecoder,
+    pub(crate) head: Linear,
 }
 
 impl NavAct {

@@ -80,6 +80,11 @@ impl Normalizer {
         self.count = total;
     }
 
+    /// σ + ε per value, what `apply` divides by.
+    pub fn scale(&self) -> Vec<f32> {
+        self.var.iter().map(|v| v.sqrt() + EPS).collect()
+    }
+
     /// Normalises rows in place.
     pub fn apply(&self, rows: &mut [f32]) {
         for row in rows.chunks_exact_mut(self.dim()) {

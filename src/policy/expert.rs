@@ -152,6 +152,11 @@ impl Expert {
         }
     }
 
+    /// Its actor-critic (for `export`).
+    pub fn network(&self) -> &ActorCritic {
+        &self.model
+    }
+
     /// Height-scan points the expert expects.
     pub fn scan_points(&self) -> usize {
         self.meta.layout.height_scan.len()

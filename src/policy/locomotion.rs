@@ -86,6 +86,11 @@ impl LocoPolicy {
         Self::load(path)
     }
 
+    /// Its actor-critic (for `export`).
+    pub fn network(&self) -> &ActorCritic {
+        &self.model
+    }
+
     /// Whether it is a navigation expert (else a locomotion policy).
     pub fn navigates(&self) -> bool {
         self.meta.config.navigation.is_some()

@@ -18,6 +18,7 @@ pub use temporal_ensemble::TemporalEnsemble;
 
 use crate::embodiment::WheeledBody;
 use crate::obs::SensorLayout;
+use crate::sensors::CameraSpec;
 use crate::terrain::Raster;
 
 /// What a policy may know about each env's robot: its body (limits, footprint) and where its
@@ -43,6 +44,13 @@ pub struct Truth<'a> {
     pub poses: &'a [(f32, f32, f32)],
 }
 
+/// One env's depth image (z-depth, m, 0 for no return, row-major) and the camera that took
+/// it, for a policy that `reads_images`.
+pub struct DepthImage<'a> {
+    pub camera: &'a CameraSpec,
+    pub depth: &'a [f32],
+}
+
 /// Observation rows in, one command `(v, ω)` per env out.
 pub trait Policy: Send {
     /// How reports name it.
@@ -57,6 +65,14 @@ pub trait Policy: Send {
     }
     /// The truth before the next `act`, for a policy that `reads_truth`.
     fn see(&mut self, _truth: &Truth) {}
+    /// Whether it reads the envs' depth images themselves (a robot's runtime does), not only
+    /// the rays converted from them.
+    fn reads_images(&self) -> bool {
+        false
+    }
+    /// Each env's image before the next `act` (none where its env renders none), for a
+    /// policy that `reads_images`.
+    fn see_images(&mut self, _images: &[Option<DepthImage>]) {}
     /// Forgets all state: a new batch of envs with these robots, stepped every `control_dt`.
     fn reset(&mut self, robots: &[Embodiment], control_dt: f32);
     /// Writes the commands for every env whose `live` flag is set; `obs` holds one row per env
