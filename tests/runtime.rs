@@ -3,6 +3,8 @@
 //! the in-process policy gives for the same observations; and the simulated robot over
 //! loopback runs the evaluation's trials to the same results as `xnav eval`.
 
+mod common;
+
 use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::time::Duration;
@@ -309,4 +311,19 @@ fn the_simulated_robot_over_loopback_reproduces_the_evaluation() {
         a.path_length_m,
         b.path_length_m
     );
+}
+
+/// The runtime refuses, in one line with status 2, what a robot cannot run: a quadruped (no
+/// general policy for legs yet) and an expert (it reads privileged observations).
+#[test]
+fn run_refuses_legs_and_experts_in_one_line() {
+    for (args, must) in [
+        (vec!["run", "--robot", "go2"], "go2 is a quadruped"),
+        (vec!["run", "--policy", "wheel-expert"], "privileged"),
+    ] {
+        let (code, _, stderr) = common::xnav(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(must), "{args:?}: {stderr}");
+    }
 }

@@ -68,7 +68,8 @@ fn policy(name: &str) -> anyhow::Result<NavActPolicy> {
     }
     let path = std::path::Path::new(name);
     let meta = std::fs::read_to_string(path.with_extension("json")).unwrap_or_default();
-    if path.exists() && !meta.contains(nav_act::FORMAT) {
+    let other = ["wheel-expert", "quad-expert", "dwa", "oracle"].contains(&name);
+    if other || (path.exists() && !meta.contains(nav_act::FORMAT)) {
         return Err(Error::Flag {
             flag: "--policy".into(),
             message: format!("{name} is not a Nav-ACT checkpoint; a robot runs xnav or a checkpoint of `xnav distill` (the experts read privileged observations)"),
