@@ -49,7 +49,6 @@ fn runtime(sessions: usize) -> (SocketAddr, std::thread::JoinHandle<xnav::runtim
     let addr = listener.local_addr().unwrap();
     let handle = std::thread::spawn(move || {
         let opts = ServeOptions {
-            listen: addr,
             timeout: TIMEOUT,
             sessions: Some(sessions),
         };

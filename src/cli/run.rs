@@ -52,6 +52,12 @@ pub(super) fn robot(
     if let Some(path) = urdf {
         return Ok(from_urdf(path, sidecar)?);
     }
+    refuse_legs(name)?;
+    Ok(named(name)?)
+}
+
+/// The one-line refusal of a quadruped `--robot`: no general policy for legs ships yet.
+pub(super) fn refuse_legs(name: &str) -> anyhow::Result<()> {
     if quadruped_names().contains(&name) {
         return Err(Error::Flag {
             flag: "--robot".into(),
@@ -59,7 +65,7 @@ pub(super) fn robot(
         }
         .into());
     }
-    Ok(named(name)?)
+    Ok(())
 }
 
 fn policy(name: &str) -> anyhow::Result<NavActPolicy> {
@@ -104,7 +110,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.timeout_ms
     );
     let opts = ServeOptions {
-        listen: args.listen,
         timeout: Duration::from_millis(args.timeout_ms),
         sessions: args.sessions,
     };

@@ -63,14 +63,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let robots: Vec<(String, RobotChoice)> = match &args.urdf {
         Some(path) => {
-            let r = super::run::robot("", Some(path), args.robot_config.as_deref())?;
+            let r = xnav::embodiment::from_urdf(path, args.robot_config.as_deref())?;
             vec![(r.name.clone(), RobotChoice::Named(r))]
         }
         None => args
             .robot
             .iter()
             .map(|name| {
-                super::run::robot(name, None, None)?;
+                super::run::refuse_legs(name)?;
                 wheeled_robot(name)
             })
             .collect::<anyhow::Result<_>>()?,

@@ -15,7 +15,6 @@ pub const BUDGET_MS: f32 = 20.0;
 
 /// How the server runs.
 pub struct ServeOptions {
-    pub listen: SocketAddr,
     /// Without a frame for this long, the robot is told to stop.
     pub timeout: Duration,
     /// Return after this many connections have closed (serve for ever without).
