@@ -214,6 +214,10 @@ impl TrialEnv for LeggedTrials<'_> {
     fn finish(&mut self, i: usize) {
         self.env.finish(i);
     }
+
+    fn rests_by_displacement(&self) -> bool {
+        true
+    }
 }
 
 /// One robot's trials: starts with their goals and reference speeds, the goals' geodesics;

@@ -10,7 +10,7 @@ use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
 use crate::obs::SensorLayout;
 use crate::policy::{DepthImage, Embodiment, Policy, Truth};
-use crate::task::{at_rest, Outcome, SETTLE_STEPS};
+use crate::task::{at_rest, rested_over, Outcome, SETTLE_STEPS};
 use crate::terrain::{Raster, TerrainGrid};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
@@ -30,6 +30,13 @@ pub trait TrialEnv {
     /// Env `i`'s depth image of its last observation, where its camera renders one.
     fn depth_image(&self, _i: usize) -> Option<DepthImage<'_>> {
         None
+    }
+    /// Whether a trial's rest at the goal is judged by the base's displacement over the
+    /// 1 s window (`task::rested_over`) instead of its instantaneous velocity: a legged base
+    /// sways with every step while the robot stands, so its velocity is never below the
+    /// thresholds of `task::at_rest`.
+    fn rests_by_displacement(&self) -> bool {
+        false
     }
 }
 
@@ -156,7 +163,9 @@ pub struct Scene<'a> {
 }
 
 /// Steps every trial of `env` with `policy` until each has ended: by time-out, leaving its
-/// layout, a fall, or resting at the goal for `SETTLE_STEPS`.
+/// layout, a fall, or resting at the goal for `SETTLE_STEPS` (below `task::at_rest`'s speeds
+/// at every step, or, where the env `rests_by_displacement`, within the tolerance at every
+/// step and displaced by less than those speeds allow over the window).
 pub fn drive(
     env: &mut impl TrialEnv,
     scene: &Scene,
@@ -178,8 +187,14 @@ pub fn drive(
         })
         .collect();
     let mut settled = vec![0u32; n];
-    let mut live = vec![true; n];
+    let by_displacement = env.rests_by_displacement();
     let mut last = (0..n).map(|i| env.pose(i)).collect::<Vec<_>>();
+    let mut window = vec![(0.0f32, 0.0f32, 0.0f32); n * SETTLE_STEPS as usize];
+    for (i, pose) in last.iter().enumerate() {
+        window[i * SETTLE_STEPS as usize] = *pose;
+    }
+    let window_s = SETTLE_STEPS as f32 * scene.control_dt;
+    let mut live = vec![true; n];
     let mut touching = vec![false; n];
     let mut traces = vec![Trace::new(scene.control_dt); n];
     let mut actions = vec![0.0f32; 2 * n];
@@ -222,11 +237,15 @@ pub fn drive(
             }
             let (v, _, w) = env.velocity(i);
             traces[i].record(pose, v, w, collided);
-            settled[i] = if at_rest(distance, v, w, tolerance) {
-                settled[i] + 1
-            } else {
-                0
+            let slot = i * SETTLE_STEPS as usize + r.steps as usize % SETTLE_STEPS as usize;
+            let then = std::mem::replace(&mut window[slot], pose);
+            settled[i] = match by_displacement {
+                true if distance <= tolerance => settled[i] + 1,
+                false if at_rest(distance, v, w, tolerance) => settled[i] + 1,
+                _ => 0,
             };
+            let rested = settled[i] >= SETTLE_STEPS
+                && (!by_displacement || rested_over(then, pose, window_s));
             if let Some(p) = path {
                 if r.steps.is_multiple_of(5) {
                     p.points.push((pose.0, pose.1));
@@ -235,14 +254,14 @@ pub fn drive(
                     p.collisions.push((pose.0, pose.1));
                 }
             }
-            let ended = outcome != Outcome::Running || settled[i] >= SETTLE_STEPS;
+            let ended = outcome != Outcome::Running || rested;
             if ended {
                 r.out_of_bounds = outcome == Outcome::OutOfBounds;
                 r.fell = outcome == Outcome::Fell;
                 r.time_to_fall = r.fell.then_some(r.steps as f32 * scene.control_dt);
                 r.final_distance = distance;
                 r.success = !r.out_of_bounds && !r.fell && distance <= tolerance;
-                r.rested = settled[i] >= SETTLE_STEPS;
+                r.rested = rested;
                 r.class = classify(
                     Ending {
                         out_of_bounds: r.out_of_bounds,
@@ -277,4 +296,92 @@ pub fn progress_bar(n: usize) -> ProgressBar {
         .progress_chars("=> "),
     );
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A body parked on its goal whose base sways: ±0.2 m/s and ±0.2 rad/s, alternating each
+    /// step, a centimetre either way, as a legged base does while the feet stand.
+    struct Swaying {
+        layout: SensorLayout,
+        obs: Vec<f32>,
+        steps: u32,
+        by_displacement: bool,
+    }
+
+    impl TrialEnv for Swaying {
+        fn layout(&self) -> &SensorLayout {
+            &self.layout
+        }
+        fn obs(&self) -> &[f32] {
+            &self.obs
+        }
+        fn step(&mut self, _commands: &[f32]) {
+            self.steps += 1;
+        }
+        fn status(&self, _i: usize) -> (Outcome, bool) {
+            let timed_out = self.steps >= 1500;
+            (if timed_out { Outcome::TimeOut } else { Outcome::Running }, false)
+        }
+        fn pose(&self, _i: usize) -> (f32, f32, f32) {
+            let side = if self.steps % 2 == 0 { 0.002 } else { -0.002 };
+            (1.0 + side, 1.0, side)
+        }
+        fn velocity(&self, _i: usize) -> (f32, f32, f32) {
+            let sign = if self.steps % 2 == 0 { 1.0 } else { -1.0 };
+            (0.2 * sign, 0.0, 0.2 * sign)
+        }
+        fn finish(&mut self, _i: usize) {}
+        fn rests_by_displacement(&self) -> bool {
+            self.by_displacement
+        }
+    }
+
+    struct Still;
+
+    impl Policy for Still {
+        fn name(&self) -> String {
+            "still".into()
+        }
+        fn reset(&mut self, _robots: &[Embodiment], _control_dt: f32) {}
+        fn act(&mut self, _: &SensorLayout, _: &[f32], _: &[bool], actions: &mut [f32]) {
+            actions.fill(0.0);
+        }
+    }
+
+    fn run(by_displacement: bool) -> TrialResult {
+        let layout = SensorLayout::wheeled(0);
+        let mut env = Swaying {
+            obs: vec![0.0; layout.len],
+            layout,
+            steps: 0,
+            by_displacement,
+        };
+        let setups = [TrialSetup {
+            start: (1.0, 1.0),
+            goal: (1.1, 1.0),
+            result: TrialResult::default(),
+        }];
+        let scene = Scene {
+            setups: &setups,
+            robots: &[],
+            control_dt: 0.02,
+            tolerance: 0.5,
+            truth: None,
+        };
+        let (results, _) = drive(&mut env, &scene, &mut Still, &ProgressBar::hidden());
+        results[0].clone()
+    }
+
+    #[test]
+    fn a_swaying_base_on_its_goal_rests_by_displacement_after_one_second() {
+        let legs = run(true);
+        assert!(legs.success && legs.rested);
+        assert_eq!(legs.steps, SETTLE_STEPS);
+        let wheels = run(false);
+        assert!(wheels.success && !wheels.rested);
+        assert_eq!(wheels.steps, 1500);
+    }
 }
