@@ -111,6 +111,7 @@ fn assert_one_line(what: &str, (code, _, err): (i32, String, String), file: &Pat
         "{what}: not one line: {err}"
     );
     assert!(!err.contains("panicked"), "{what}: {err}");
+    assert!(err.len() < 300, "{what}: a line too long to read: {err}");
     let stem = file.file_stem().unwrap().to_string_lossy();
     assert!(err.contains(&*stem), "{what}: the file is not named: {err}");
     assert!(

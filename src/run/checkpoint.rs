@@ -251,15 +251,24 @@ pub fn load_weights<M: Module>(mut model: M, path: &Path, bytes: Option<&[u8]>) 
         Some(b) => SafetensorsStore::from_bytes(Some(b.to_vec())),
         None => SafetensorsStore::from_file(path),
     };
-    // Shapes are checked below, to name the first tensor that does not fit in one line.
+    // Missing tensors and shapes are checked below, to name the first that does not fit in
+    // one line.
     let mut store = store
         .with_from_adapter(PyTorchToBurnAdapter)
-        .validate(false);
+        .validate(false)
+        .allow_partial(true);
     let applied = model
         .load_from(&mut store)
         .map_err(|e| Error::config(path, format!("cannot load the weights: {e}")))?;
     if let Some((name, _)) = applied.missing.first() {
-        return Err(Error::config(path, format!("no weights for `{name}`")));
+        return Err(Error::config(
+            path,
+            format!(
+                "no weights for `{name}` ({} of the metadata's tensors missing): the weights and \
+                 the metadata beside them are of different models",
+                applied.missing.len()
+            ),
+        ));
     }
     if !applied.errors.is_empty() {
         return Err(Error::config(
