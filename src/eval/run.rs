@@ -311,6 +311,13 @@ mod tests {
         by_displacement: bool,
     }
 
+    impl Swaying {
+        /// +1 on even steps, −1 on odd ones.
+        fn sign(&self) -> f32 {
+            1.0 - 2.0 * (self.steps % 2) as f32
+        }
+    }
+
     impl TrialEnv for Swaying {
         fn layout(&self) -> &SensorLayout {
             &self.layout
@@ -322,15 +329,18 @@ mod tests {
             self.steps += 1;
         }
         fn status(&self, _i: usize) -> (Outcome, bool) {
-            let timed_out = self.steps >= 1500;
-            (if timed_out { Outcome::TimeOut } else { Outcome::Running }, false)
+            let outcome = match self.steps >= 1500 {
+                true => Outcome::TimeOut,
+                false => Outcome::Running,
+            };
+            (outcome, false)
         }
         fn pose(&self, _i: usize) -> (f32, f32, f32) {
-            let side = if self.steps % 2 == 0 { 0.002 } else { -0.002 };
+            let side = self.sign() * 0.002;
             (1.0 + side, 1.0, side)
         }
         fn velocity(&self, _i: usize) -> (f32, f32, f32) {
-            let sign = if self.steps % 2 == 0 { 1.0 } else { -1.0 };
+            let sign = self.sign();
             (0.2 * sign, 0.0, 0.2 * sign)
         }
         fn finish(&mut self, _i: usize) {}
