@@ -57,7 +57,6 @@ pub fn spl(trials: &[TrialResult]) -> f64 {
     mean(trials.iter().map(|t| t.spl() as f64))
 }
 
-/// The mean of `values`, 0 for none.
 /// The median of `values` (the mean of the middle two for an even count), none if empty.
 pub fn median(values: impl Iterator<Item = f32>) -> Option<f64> {
     let mut v: Vec<f32> = values.collect();
@@ -66,6 +65,7 @@ pub fn median(values: impl Iterator<Item = f32>) -> Option<f64> {
     (n > 0).then(|| 0.5 * (v[(n - 1) / 2] as f64 + v[n / 2] as f64))
 }
 
+/// The mean of `values`, 0 for none.
 pub fn mean(values: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 {
