@@ -239,10 +239,11 @@ pub fn drive(
             traces[i].record(pose, v, w, collided);
             let slot = i * SETTLE_STEPS as usize + r.steps as usize % SETTLE_STEPS as usize;
             let then = std::mem::replace(&mut window[slot], pose);
-            settled[i] = match by_displacement {
-                true if distance <= tolerance => settled[i] + 1,
-                false if at_rest(distance, v, w, tolerance) => settled[i] + 1,
-                _ => 0,
+            let still = by_displacement || at_rest(distance, v, w, tolerance);
+            settled[i] = if still && distance <= tolerance {
+                settled[i] + 1
+            } else {
+                0
             };
             let rested = settled[i] >= SETTLE_STEPS
                 && (!by_displacement || rested_over(then, pose, window_s));
