@@ -11,7 +11,7 @@ use crate::sensors::{
 };
 use crate::task::curriculum::next_level;
 use crate::task::reward::{rest_of_goal, StepState, Terms};
-use crate::task::{rested_over, Episode, Outcome, SETTLE_STEPS};
+use crate::task::{Episode, Outcome, RestWindow};
 use crate::terrain::{RouteField, RouteHint, TerrainGrid};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -105,8 +105,8 @@ pub struct Slot {
     delay: usize,
     /// This episode's goal reward so far, as a share of its maximum.
     goal_share: f32,
-    /// The last `SETTLE_STEPS` poses, indexed by the episode step modulo `SETTLE_STEPS`.
-    poses: [(f32, f32, f32); SETTLE_STEPS as usize],
+    /// This episode's poses over the last second, to judge rest at the goal.
+    rest: RestWindow,
     /// Geodesic distances to this episode's goal, for the privileged route hint.
     route: RouteField,
     /// The last hint and where it was read (the reward and the observation of a step read it
@@ -164,7 +164,7 @@ impl Slot {
             commands: [(0.0, 0.0); MAX_DELAY + 1],
             delay: 0,
             goal_share: 0.0,
-            poses: [(0.0, 0.0, 0.0); SETTLE_STEPS as usize],
+            rest: RestWindow::new((0.0, 0.0, 0.0)),
             route: RouteField::default(),
             hint: None,
         }
@@ -245,7 +245,7 @@ impl Slot {
         self.episode = episode;
         self.finished = false;
         self.goal_share = 0.0;
-        self.poses = [(episode.start.0, episode.start.1, yaw); SETTLE_STEPS as usize];
+        self.rest = RestWindow::new((episode.start.0, episode.start.1, yaw));
     }
 
     /// The route hint at `p`, read once per point.
@@ -321,11 +321,7 @@ impl Slot {
             let (s, c) = yaw.sin_cos();
             let dt = ctx.cfg.env.control_dt;
             let tolerance = ctx.cfg.task.goal_tolerance;
-            let k = self.episode.step as usize % SETTLE_STEPS as usize;
-            let then = std::mem::replace(&mut self.poses[k], (x, y, yaw));
-            let rested = self.episode.step >= SETTLE_STEPS
-                && rested_over(then, (x, y, yaw), SETTLE_STEPS as f32 * dt)
-                && distance <= tolerance;
+            let rested = self.rest.push((x, y, yaw), dt) && distance <= tolerance;
             if outcome == Outcome::Running && rested {
                 outcome = Outcome::Settled;
                 info.outcome = outcome;

@@ -10,7 +10,7 @@ use crate::config::WheelConfig;
 use crate::env::{RaySource, Trial, VecEnv};
 use crate::obs::SensorLayout;
 use crate::policy::{DepthImage, Embodiment, Policy, Truth};
-use crate::task::{at_rest, rested_over, Outcome, SETTLE_STEPS};
+use crate::task::{at_rest, Outcome, RestWindow, SETTLE_STEPS};
 use crate::terrain::{Raster, TerrainGrid};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
@@ -189,11 +189,7 @@ pub fn drive(
     let mut settled = vec![0u32; n];
     let by_displacement = env.rests_by_displacement();
     let mut last = (0..n).map(|i| env.pose(i)).collect::<Vec<_>>();
-    let mut window = vec![(0.0f32, 0.0f32, 0.0f32); n * SETTLE_STEPS as usize];
-    for (i, pose) in last.iter().enumerate() {
-        window[i * SETTLE_STEPS as usize] = *pose;
-    }
-    let window_s = SETTLE_STEPS as f32 * scene.control_dt;
+    let mut windows: Vec<RestWindow> = last.iter().map(|&pose| RestWindow::new(pose)).collect();
     let mut live = vec![true; n];
     let mut touching = vec![false; n];
     let mut traces = vec![Trace::new(scene.control_dt); n];
@@ -237,16 +233,14 @@ pub fn drive(
             }
             let (v, _, w) = env.velocity(i);
             traces[i].record(pose, v, w, collided);
-            let slot = i * SETTLE_STEPS as usize + r.steps as usize % SETTLE_STEPS as usize;
-            let then = std::mem::replace(&mut window[slot], pose);
+            let displaced_little = windows[i].push(pose, scene.control_dt);
             let still = by_displacement || at_rest(distance, v, w, tolerance);
             settled[i] = if still && distance <= tolerance {
                 settled[i] + 1
             } else {
                 0
             };
-            let rested = settled[i] >= SETTLE_STEPS
-                && (!by_displacement || rested_over(then, pose, window_s));
+            let rested = settled[i] >= SETTLE_STEPS && (!by_displacement || displaced_little);
             if let Some(p) = path {
                 if r.steps.is_multiple_of(5) {
                     p.points.push((pose.0, pose.1));

@@ -60,6 +60,35 @@ pub fn rested_over(then: (f32, f32, f32), now: (f32, f32, f32), window_s: f32) -
     moved < REST_SPEED * window_s && turned < REST_YAW_RATE * window_s
 }
 
+/// The poses of a body's last `SETTLE_STEPS` control steps, to judge by `rested_over` whether
+/// it rested over that window (1 s). Training episodes and evaluation trials keep one each.
+#[derive(Clone, Copy, Debug)]
+pub struct RestWindow {
+    /// Indexed by the step count modulo `SETTLE_STEPS`.
+    poses: [(f32, f32, f32); SETTLE_STEPS as usize],
+    steps: u32,
+}
+
+impl RestWindow {
+    /// A window that starts at `pose`, with no step recorded yet.
+    pub fn new(pose: (f32, f32, f32)) -> Self {
+        Self {
+            poses: [pose; SETTLE_STEPS as usize],
+            steps: 0,
+        }
+    }
+
+    /// Records the pose after the next control step of `control_dt` seconds; whether the body
+    /// rested (`rested_over`) over the `SETTLE_STEPS` steps that end with it. False until that
+    /// many steps are recorded.
+    pub fn push(&mut self, pose: (f32, f32, f32), control_dt: f32) -> bool {
+        self.steps += 1;
+        let k = self.steps as usize % SETTLE_STEPS as usize;
+        let then = std::mem::replace(&mut self.poses[k], pose);
+        self.steps >= SETTLE_STEPS && rested_over(then, pose, SETTLE_STEPS as f32 * control_dt)
+    }
+}
+
 /// The speed, m/s, and yaw rate, rad/s, below which a body rests.
 pub const REST_SPEED: f32 = 0.05;
 pub const REST_YAW_RATE: f32 = 0.05;
@@ -126,5 +155,29 @@ mod tests {
         // Across ±π the turn is the short way round.
         assert!(rested_over(then, (1.0, 1.0, -3.16), 1.0));
         assert!((wrap_angle(3.0 * std::f32::consts::PI) + std::f32::consts::PI).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_rest_window_judges_the_last_second_once_it_is_full() {
+        let dt = 0.02;
+        let mut still = RestWindow::new((2.0, 0.0, 0.0));
+        for _ in 1..SETTLE_STEPS {
+            assert!(!still.push((2.0, 0.0, 0.0), dt));
+        }
+        assert!(still.push((2.0, 0.0, 0.0), dt));
+        // A body that walks 0.2 m/s, then stops, rests once it moved under 0.05 m over the last
+        // second: 38 steps after its stop (0.2 m/s x 12 steps x 0.02 s = 0.048 m), and from then on.
+        let mut walker = RestWindow::new((0.0, 0.0, 0.0));
+        let mut x = 0.0;
+        for _ in 0..100 {
+            x += 0.2 * dt;
+            assert!(!walker.push((x, 0.0, 0.0), dt));
+        }
+        let rests: Vec<bool> = (0..2 * SETTLE_STEPS)
+            .map(|_| walker.push((x, 0.0, 0.0), dt))
+            .collect();
+        let first = rests.iter().position(|&r| r).unwrap();
+        assert_eq!(first, 37);
+        assert!(rests[first..].iter().all(|&r| r));
     }
 }
