@@ -74,12 +74,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut rows: Vec<Tracking> = Vec::new();
     println!(
-        "{:<10} {:<6} {:>8} {:>12} {:>14} {:>11} {:>6} {:>9}",
+        "{:<10} {:<6} {:>8} {:>12} {:>14} {:>11} {:>11} {:>6} {:>9}",
         "robot",
         "ground",
         "episodes",
         "speed m/s",
         "speed error %",
+        "speed/cmd",
         "|err| m/s",
         "falls",
         "fall rate"
@@ -106,12 +107,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             };
             let t = track(&mut policy, name, body.clone(), &spec)?;
             println!(
-                "{:<10} {:<6} {:>8} {:>12} {:>14.1} {:>11.3} {:>6} {:>8.1}%",
+                "{:<10} {:<6} {:>8} {:>12} {:>14.1} {:>11.2} {:>11.3} {:>6} {:>8.1}%",
                 t.robot,
                 t.ground,
                 t.episodes,
                 format!("{lo:.1}–{hi:.1}"),
                 100.0 * t.mean_speed_error,
+                t.mean_speed_ratio,
                 t.mean_abs_error,
                 t.falls,
                 100.0 * t.fall_rate

@@ -48,6 +48,8 @@ pub struct Tracking {
     pub speeds: [f32; 2],
     /// Mean over the episodes that did not fall of |v̄_x − c| / c.
     pub mean_speed_error: f32,
+    /// Mean of v̄_x / c over the same episodes: below 1 the robot walks slower than commanded.
+    pub mean_speed_ratio: f32,
     /// Mean |v̄_x − c|, m/s, and mean lateral speed |v̄_y|, m/s, over the same episodes.
     pub mean_abs_error: f32,
     pub mean_lateral: f32,
@@ -125,6 +127,7 @@ pub fn track(
         episodes: n,
         speeds: spec.speeds,
         mean_speed_error: mean(&|i| (vx(i) - commands[i]).abs() / commands[i]),
+        mean_speed_ratio: mean(&|i| vx(i) / commands[i]),
         mean_abs_error: mean(&|i| (vx(i) - commands[i]).abs()),
         mean_lateral: mean(&|i| (sum[i].1 / measured).abs()),
         falls,

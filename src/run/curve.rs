@@ -24,10 +24,11 @@ pub struct Panel {
     pub y: &'static str,
 }
 
-/// The panel every run has: the share of ended episodes that reached the goal.
+/// The panel every run has: the share of ended episodes that succeeded, as the task judges it
+/// (`Transition::success`).
 pub const SUCCESS_PANEL: Panel = Panel {
     column: "success",
-    title: "Success: share of the iteration's ended episodes that reached the goal",
+    title: "Success: share of the ended episodes that succeeded (navigation: at the goal; locomotion: no fall)",
     y: "share (0-1)",
 };
 
