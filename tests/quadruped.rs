@@ -303,6 +303,41 @@ fn terrain_difficulty_grows_with_the_level() {
     }
 }
 
+/// The hardest rough ground stays walkable: its slopes over 1 m (the scale of a stride, above
+/// the cell-sized bumps) stay near legged_gym's steepest, 0.4 rad, and inside the friction
+/// cone of the lowest training friction, atan 0.5 = 0.46 rad, at their 95th percentile.
+#[test]
+fn the_hardest_rough_ground_is_no_steeper_than_legged_gyms() {
+    let cfg = QuadrupedConfig::shipped();
+    let last = cfg.terrain.rows - 1;
+    let mut slopes = Vec::new();
+    for seed in 0..8 {
+        let f = HardField::generate(
+            &cfg.terrain,
+            &cfg.hard_terrain,
+            TerrainKind::Rough,
+            last,
+            seed,
+        );
+        let r = &f.raster;
+        let size = r.size();
+        for i in 1..19 {
+            for j in 1..19 {
+                let (x, y) = (i as f32 * size / 20.0, j as f32 * size / 20.0);
+                let gx = r.height_at(x + 0.5, y) - r.height_at(x - 0.5, y);
+                let gy = r.height_at(x, y + 0.5) - r.height_at(x, y - 0.5);
+                slopes.push(gx.hypot(gy).atan());
+            }
+        }
+    }
+    slopes.sort_by(f32::total_cmp);
+    let p95 = slopes[slopes.len() * 95 / 100];
+    assert!(
+        p95 < 0.46,
+        "95th-percentile slope {p95} rad on level {last}"
+    );
+}
+
 fn env(cfg: &QuadrupedConfig) -> QuadrupedEnv {
     let grid = Arc::new(HardGrid::of_kind(
         &cfg.terrain,

@@ -68,14 +68,27 @@ fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
     (c.lin_vel_x[1], c.ang_vel_z[1])
 }
 
-/// The simulation trials run under: the locomotion policy's, with nominal dynamics (friction
-/// 1, no added mass, gains as built, no delay, no pushes) and episodes of `max_steps`.
+/// The simulation trials run under: the locomotion policy's, on the protocol's ground
+/// (`protocol_ground`), with nominal dynamics (friction 1, no added mass, gains as built, no
+/// delay, no pushes) and episodes of `max_steps`.
 pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
-    let mut c = loco.meta.config.sim.clone();
+    let mut c = protocol_ground(&loco.meta.config.sim);
     c.env.episode_s = protocol.max_steps as f32 * c.env.control_dt;
     c.env.seed = layout_seed(protocol.seed, usize::MAX, true);
     c.domain_rand.nominal();
     c
+}
+
+/// `sim` on the evaluation's ground: the terrain and hard terrain of the shipped
+/// `configs/quadruped.toml`, whatever ground the policy under test trained on, so that every
+/// policy meets the same layouts.
+pub fn protocol_ground(sim: &QuadrupedConfig) -> QuadrupedConfig {
+    let shipped = QuadrupedConfig::shipped();
+    QuadrupedConfig {
+        terrain: shipped.terrain,
+        hard_terrain: shipped.hard_terrain,
+        ..sim.clone()
+    }
 }
 
 /// Quadruped trials behind the (v, ω) interface of `TrialEnv`: the envs with their rays, the

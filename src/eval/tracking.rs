@@ -4,6 +4,7 @@
 //! `settle_s`, and is measured for `measure_s`: the relative error of its mean forward speed,
 //! and whether it fell (base or knee on the ground, or tilted past 60°) before the end.
 
+use super::legs::protocol_ground;
 use crate::config::{SizeClass, TerrainKind};
 use crate::embodiment::{QuadrupedBody, JOINTS};
 use crate::env::{Bodies, QuadrupedEnv};
@@ -64,12 +65,12 @@ pub fn track(
     body: Arc<QuadrupedBody>,
     spec: &TrackingSpec,
 ) -> Result<Tracking> {
-    let mut cfg = policy.meta.config.sim.clone();
+    let mut cfg = protocol_ground(&policy.meta.config.sim);
     cfg.env.num_envs = spec.episodes;
     cfg.env.seed = spec.seed;
     cfg.domain_rand.nominal();
     cfg.terrain.subfield_size = FIELD;
-    // Rough ground: its easier half of levels (slopes up to about 0.6 rad); flat has one.
+    // Rough ground: its easier half of levels (slopes up to about 0.27 rad); flat has one.
     cfg.terrain.initial_level_max = cfg.terrain.rows / 2 - 1;
     let grid = Arc::new(HardGrid::of_kind(
         &cfg.terrain,
