@@ -34,7 +34,8 @@ fn tiny(name: &str) -> LocoConfig {
 }
 
 /// Each env's row holds its goal 1.5–6 m from the start in the base frame, v_ref, the time
-/// left and the route hint, and its command slot holds the route command of that hint.
+/// left and the route hint (its direction fading out at the goal), and its command slot holds
+/// the route command of that hint.
 #[test]
 fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
     let cfg = tiny("quad_small.toml");
@@ -56,8 +57,10 @@ fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
                 remaining >= straight - 0.1,
                 "a route shorter than the line: {n:?}"
             );
-            let unit = direction.0.hypot(direction.1);
-            assert!((unit - 1.0).abs() < 1e-3 || unit == 0.0, "{n:?}");
+            // A unit vector, fading to zero over the last goal tolerance of the route.
+            let length = direction.0.hypot(direction.1);
+            let fade = (remaining / nav.task.goal_tolerance).min(1.0);
+            assert!((length - fade).abs() < 1e-3 || length == 0.0, "{n:?}");
             let c = &cfg.command;
             let expected = route_command(
                 remaining,
@@ -81,6 +84,54 @@ fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
     for _ in 0..30 {
         TrainEnv::step(&mut env, &zero);
         check(&env);
+    }
+}
+
+/// Near the goal the route's direction fades with the route left, remaining / tolerance, so
+/// that it does not swing round as the base sways over the goal: full 2 m out, 0.6 of it
+/// 0.3 m out (tolerance 0.5 m), zero on the goal.
+#[test]
+fn the_route_direction_fades_out_over_the_last_tolerance() {
+    use std::sync::Arc;
+    use xnav::config::TerrainKind;
+    use xnav::embodiment::named_quadruped;
+    use xnav::env::QuadStart;
+    use xnav::terrain::HardGrid;
+    let cfg = tiny("quad_small.toml");
+    let tolerance = cfg.navigation.as_ref().unwrap().task.goal_tolerance;
+    let sim = &cfg.sim;
+    let grid = Arc::new(HardGrid::of_kind(
+        &sim.terrain,
+        &sim.hard_terrain,
+        TerrainKind::Flat,
+    ));
+    let body = Arc::new(named_quadruped("a1").unwrap().body);
+    let c = 0.5 * sim.terrain.subfield_size;
+    let ahead = [2.0, 0.3, 0.0];
+    let starts: Vec<QuadStart> = ahead
+        .iter()
+        .enumerate()
+        .map(|(k, &d)| QuadStart {
+            body: body.clone(),
+            field: 0,
+            pose: (c, c, 0.0),
+            stream: k as u64,
+            goal: (c + d, c),
+            v_ref: 0.5,
+        })
+        .collect();
+    let env = QuadrupedEnv::trials(sim, grid, &starts, false, Some(&cfg)).unwrap();
+    let l = env.layout().clone();
+    for (row, &d) in env.obs().chunks_exact(l.len).zip(&ahead) {
+        let n = &row[l.nav.clone()];
+        let (remaining, length) = (n[4], n[5].hypot(n[6]));
+        let fade = (remaining / tolerance).min(1.0);
+        assert!((remaining - d).abs() < 0.1, "{d} m ahead: {n:?}");
+        assert!((length - fade).abs() < 1e-3, "{d} m ahead: {n:?}");
+        assert!(
+            n[5] >= 0.0 && n[6].abs() < 0.2 * fade.max(1e-3),
+            "{d} m ahead: {n:?}"
+        );
     }
 }
 

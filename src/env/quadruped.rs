@@ -832,7 +832,11 @@ impl Slot {
     }
 
     /// Writes the navigation inputs (`obs::QUAD_NAV`: the goal in the base frame, v_ref, λ_t,
-    /// the route hint) into `out`, and sets the command to the route command there.
+    /// the route hint) into `out`, and sets the command to the route command there. The
+    /// route's direction fades to zero over the last goal tolerance of the route, × min(1,
+    /// remaining / tolerance): a unit vector there swings round as the base sways over the
+    /// goal, and an expert reading it fell while standing (README, "The route's direction at
+    /// the goal").
     fn observe_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig, out: &mut [f32]) {
         let raster = &ctx.grid.fields[self.field].raster;
         let (x, y, yaw) = self.planar_pose();
@@ -840,7 +844,8 @@ impl Slot {
         let (s, c) = yaw.sin_cos();
         let base = |(dx, dy): (f32, f32)| (c * dx + s * dy, -s * dx + c * dy);
         let goal = base((self.nav.goal.0 - x, self.nav.goal.1 - y));
-        let direction = base(hint.direction);
+        let fade = (hint.remaining / nav.task.goal_tolerance).min(1.0);
+        let direction = base((fade * hint.direction.0, fade * hint.direction.1));
         let time_left = 1.0 - self.steps as f32 / ctx.cfg.episode_steps() as f32;
         out.copy_from_slice(&[
             goal.0,
