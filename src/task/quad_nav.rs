@@ -13,10 +13,10 @@ pub const YAW_GAIN: f32 = 2.0;
 
 /// The command (v_x, v_y, ω_z) at `remaining` m of route from the goal, the route's
 /// direction `direction` in the base frame (of any length; zero at the goal): v_x = v_ref ·
-/// ramp · max(0, cos θ), θ the heading error, ramp rising from 0 at `STOP_SHARE` tolerances of route to 1
-/// at `STOP_SHARE + RAMP_SHARE`, and zero below `zero_below` (the locomotion task's stand);
-/// ω_z = `YAW_GAIN` θ within ± `max_yaw_rate`, zero inside the tolerance (no turning at the
-/// goal); v_y = 0.
+/// ramp · max(0, cos θ), θ the heading error, ramp rising from 0 at `STOP_SHARE` tolerances
+/// of route to 1 at `STOP_SHARE + RAMP_SHARE`, and zero below `zero_below` (the locomotion
+/// task's stand); ω_z = `YAW_GAIN` θ within ± `max_yaw_rate`, zero inside the tolerance (no
+/// turning at the goal); v_y = 0.
 pub fn route_command(
     remaining: f32,
     direction: (f32, f32),
