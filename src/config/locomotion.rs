@@ -124,8 +124,8 @@ pub struct FeetClearanceConfig {
 }
 
 /// legged_gym's terrain curriculum: at an episode's end a body that walked farther than
-/// `promote` × half the subfield moves a level up, one that walked less than `demote` × its
-/// commanded distance a level down.
+/// `promote` × half the subfield moves a level up, one that walked less than `demote` × the
+/// distance its commands asked for (`task::locomotion::CommandedPose`) a level down.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LocoCurriculumConfig {

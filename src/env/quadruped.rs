@@ -24,7 +24,7 @@ use crate::obs::QuadLayout;
 use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
 use crate::task::curriculum;
-use crate::task::locomotion::{next_level, reward, sample_command, LocoState};
+use crate::task::locomotion::{next_level, reward, sample_command, CommandedPose, LocoState};
 use crate::task::quad_nav::route_command;
 use crate::task::reward::{StepState, Terms};
 use crate::terrain::{HardGrid, Raster, RouteField, RouteHint};
@@ -128,9 +128,9 @@ struct Slot {
     action: [f32; JOINTS],
     /// The velocity command (v_x, v_y, ω_z), base frame.
     command: [f32; 3],
-    /// Where the episode began (x, y), and the distance its commands asked for so far, m.
+    /// Where the episode began (x, y), and where its commands asked the body to be.
     start: (f32, f32),
-    commanded: f32,
+    commanded: CommandedPose,
     /// Per foot: time in the air, s, and contact in the last step.
     air_time: [f32; LEGS],
     contact: [bool; LEGS],
@@ -435,7 +435,7 @@ impl Slot {
             action: [0.0; JOINTS],
             command: [0.0; 3],
             start: (0.0, 0.0),
-            commanded: 0.0,
+            commanded: CommandedPose::default(),
             air_time: [0.0; LEGS],
             contact: [true; LEGS],
             qd_last: [0.0; JOINTS],
@@ -508,9 +508,9 @@ impl Slot {
         self.delay = self.rng.random_range(lo..=hi.min(MAX_DELAY));
         self.targets = [self.body.default_pose; MAX_DELAY + 1];
         self.action = [0.0; JOINTS];
-        let p = self.sim.base_pose().translation;
-        self.start = (p.x, p.y);
-        self.commanded = 0.0;
+        let (x, y, yaw) = self.planar_pose();
+        self.start = (x, y);
+        self.commanded = CommandedPose { x, y, yaw };
         self.air_time = [0.0; LEGS];
         self.contact = [true; LEGS];
         self.qd_last = [0.0; JOINTS];
@@ -678,7 +678,7 @@ impl Slot {
                 &task.curriculum,
                 (self.level, ctx.grid.rows),
                 walked,
-                self.commanded,
+                self.commanded.distance_from(self.start),
                 0.5 * raster.size(),
                 &mut self.rng,
             );
@@ -827,7 +827,7 @@ impl Slot {
             dt,
         };
         self.qd_last = js.qd;
-        self.commanded += self.command[0].hypot(self.command[1]) * dt;
+        self.commanded.advance(self.command, dt);
         reward(&task.reward, task.command.zero_below, &state)
     }
 

@@ -1,7 +1,8 @@
 //! The locomotion task (legged_gym's `LeggedRobot`): velocity commands resampled every few
 //! seconds, the reward as a weighted sum of small named terms (each a function below, its
 //! weight in `[reward]` and multiplied by the control step, the sum clipped at zero with
-//! `only_positive`), and the terrain curriculum by distance walked.
+//! `only_positive`), and the terrain curriculum by distance walked against the distance the
+//! commands asked for (`CommandedPose`).
 
 use crate::config::{CommandConfig, LocoCurriculumConfig, LocoRewardConfig};
 use crate::embodiment::{uniform, JOINTS, LEGS};
@@ -198,9 +199,40 @@ pub fn sample_command(cfg: &CommandConfig, rng: &mut impl Rng) -> [f32; 3] {
     c
 }
 
+/// Where a body that followed its velocity commands exactly would stand: the base-frame
+/// command (v_x, v_y, ω_z) integrated from the episode's start pose. legged_gym's curriculum
+/// demotes a body that walked less than half of |v| · T from its start; under its heading
+/// commands a perfect tracker turns once and walks straight, so |v| · T is its distance. Under
+/// yaw-rate commands, as here, a perfect tracker walks arcs: with ω_z uniform in ±1 rad/s a
+/// body that tracks every command exactly ends less than half its path length from its start
+/// in 55 % of 20 s episodes (README, "The locomotion curriculum"). The distance of this pose
+/// from the start is what the curriculum compares with.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CommandedPose {
+    pub x: f32,
+    pub y: f32,
+    pub yaw: f32,
+}
+
+impl CommandedPose {
+    /// One step of `dt` under `command`, the yaw advanced first.
+    pub fn advance(&mut self, command: [f32; 3], dt: f32) {
+        self.yaw += command[2] * dt;
+        let (s, c) = self.yaw.sin_cos();
+        self.x += (c * command[0] - s * command[1]) * dt;
+        self.y += (s * command[0] + c * command[1]) * dt;
+    }
+
+    /// Its planar distance from `(x, y)`, m.
+    pub fn distance_from(&self, (x, y): (f32, f32)) -> f32 {
+        (self.x - x).hypot(self.y - y)
+    }
+}
+
 /// legged_gym's `_update_terrain_curriculum`: the level after an episode on `level` of `rows`
-/// in which the body walked `walked` m, was commanded `commanded` m, on a subfield of
-/// half-size `half`. Past the last level it goes to a random one.
+/// in which the body walked `walked` m from its start, its commands asked for `commanded` m
+/// (`CommandedPose`), on a subfield of half-size `half`. Past the last level it goes to a
+/// random one.
 pub fn next_level(
     cfg: &LocoCurriculumConfig,
     (level, rows): (usize, usize),
@@ -365,5 +397,28 @@ mod tests {
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 10.0, 5.0, &mut rng), 2);
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 6.0, 5.0, &mut rng), 3);
         assert!(next_level(&cfg, (9, 10), 6.0, 10.0, 5.0, &mut rng) < 10);
+    }
+
+    /// A body told to walk a circle was asked to end where it began; one told to walk
+    /// straight, |v| · T away; one told to walk sideways while turning, on an arc's chord.
+    #[test]
+    fn the_commanded_pose_follows_arcs_not_path_length() {
+        let walk = |command: [f32; 3], seconds: f32| {
+            let mut p = CommandedPose::default();
+            for _ in 0..(seconds / 0.02).round() as usize {
+                p.advance(command, 0.02);
+            }
+            p.distance_from((0.0, 0.0))
+        };
+        let circle = walk([0.5, 0.0, std::f32::consts::TAU / 10.0], 10.0);
+        assert!(circle < 0.05, "{circle}");
+        let straight = walk([0.6, -0.3, 0.0], 10.0);
+        assert!(
+            (straight - 0.6f32.hypot(0.3) * 10.0).abs() < 1e-3,
+            "{straight}"
+        );
+        let chord = 2.0 * (0.5 / 0.5) * (0.5f32 * 4.0 / 2.0).sin();
+        let arc = walk([0.0, 0.5, 0.5], 4.0);
+        assert!((arc - chord).abs() < 0.02, "{arc} against {chord}");
     }
 }
