@@ -205,7 +205,7 @@ pub fn sample_command(cfg: &CommandConfig, rng: &mut impl Rng) -> [f32; 3] {
 /// commands a perfect tracker turns once and walks straight, so |v| · T is its distance. Under
 /// yaw-rate commands, as here, a perfect tracker walks arcs: with ω_z uniform in ±1 rad/s a
 /// body that tracks every command exactly ends less than half its path length from its start
-/// in 55 % of 20 s episodes (README, "The locomotion curriculum"). The distance of this pose
+/// in 52 % of 20 s episodes (`tools/curriculum_bias.py`). The distance of this pose
 /// from the start is what the curriculum compares with.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CommandedPose {
