@@ -120,7 +120,7 @@ pub fn quadruped_sim(cfg: &QuadrupedConfig, kind: TerrainKind, steps: usize) -> 
     for _ in 0..steps {
         trot_actions(env.layout(), env.obs(), &mut actions);
         env.step(&actions);
-        falls += env.infos().iter().filter(|i| i.fell).count();
+        falls += env.infos().iter().filter(|i| i.fell()).count();
     }
     let wall_s = t1.elapsed().as_secs_f64();
     Ok(SimBench {

@@ -121,8 +121,8 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
             .collect();
         TrainEnv::step(&mut env, &wild);
         for (t, i) in env.transitions().iter().zip(env.infos()) {
-            assert_eq!(i.fell || i.blew_up, t.done && !t.success);
-            if i.fell {
+            assert_eq!(i.fell() || i.blew_up, t.done && !t.success);
+            if i.fell() {
                 assert!(i.reset && t.done);
                 falls += 1;
             }
@@ -148,7 +148,7 @@ fn a_set_command_is_in_the_observation() {
 
 /// The legs' evaluation end to end on a tiny case: DWA walked by a (barely trained)
 /// locomotion checkpoint on Go2; every trial ends, each fall is a failed trial of class
-/// `fell`, and the summary's fall rate counts them.
+/// `fell`, and the summary's fall rate counts them, as do its falls by cause.
 #[test]
 fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
     use xnav::config::{DwaConfig, SizeClass};
@@ -181,6 +181,13 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
         s.fall_rate
     );
     assert!(s.sr <= 1.0 - s.fall_rate + 1e-9);
+    let by_cause: f64 = s.falls_by_cause.values().sum();
+    assert!(
+        (by_cause - s.fall_rate).abs() < 1e-9,
+        "{:?} vs {}",
+        s.falls_by_cause,
+        s.fall_rate
+    );
     // The large class has no policy among those loaded: one line saying so.
     let large = vec![("big".to_string(), LegRobot::Random(SizeClass::Large))];
     let modular = LegPolicy::Modular(&mut dwa);

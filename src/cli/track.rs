@@ -1,4 +1,5 @@
-//! `xnav track --robot go2,a1,anymal_b --ground flat,rough --episodes 200 [--policy CKPT]`
+//! `xnav track --robot go2,a1,anymal_b --ground flat,rough,stairs_up,stairs_down,blocks --episodes 200
+//! [--policy CKPT]`
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -6,6 +7,7 @@ use xnav::config::TerrainKind;
 use xnav::embodiment::named_quadruped;
 use xnav::eval::{size_class, track, Tracking, TrackingSpec};
 use xnav::policy::LocoPolicy;
+use xnav::task::Fall;
 
 /// The grounds `track` walks on.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -14,6 +16,14 @@ enum Ground {
     Flat,
     /// The rough heightfield, its easier half of levels.
     Rough,
+    /// Out of a pit of stairs, its easier half of levels (risers of 5–12 cm).
+    #[value(name = "stairs_up")]
+    StairsUp,
+    /// Down a pyramid of stairs, its easier half of levels.
+    #[value(name = "stairs_down")]
+    StairsDown,
+    /// A random grid of blocks, its easier half of levels (up to 3–11 cm high).
+    Blocks,
 }
 
 #[derive(clap::Args)]
@@ -74,7 +84,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut rows: Vec<Tracking> = Vec::new();
     println!(
-        "{:<10} {:<6} {:>8} {:>12} {:>14} {:>11} {:>11} {:>6} {:>9}",
+        "{:<10} {:<11} {:>8} {:>12} {:>14} {:>11} {:>11} {:>6} {:>9} {}",
         "robot",
         "ground",
         "episodes",
@@ -83,7 +93,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "speed/cmd",
         "|err| m/s",
         "falls",
-        "fall rate"
+        "fall rate",
+        Fall::ALL.map(Fall::name).join(" ") + "  swing peak cm FL FR RL RR"
     );
     for name in &args.robot {
         let robot = named_quadruped(name)?;
@@ -98,6 +109,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 ground: match g {
                     Ground::Flat => TerrainKind::Flat,
                     Ground::Rough => TerrainKind::Rough,
+                    Ground::StairsUp => TerrainKind::StairsUp,
+                    Ground::StairsDown => TerrainKind::StairsDown,
+                    Ground::Blocks => TerrainKind::Blocks,
                 },
                 episodes: args.episodes as usize,
                 speeds: [lo, hi],
@@ -106,8 +120,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 seed: args.seed,
             };
             let t = track(&mut policy, name, body.clone(), &spec)?;
+            let causes =
+                Fall::ALL.map(|c| format!("{:>w$}", t.falls_by_cause[&c], w = c.name().len()));
             println!(
-                "{:<10} {:<6} {:>8} {:>12} {:>14.1} {:>11.2} {:>11.3} {:>6} {:>8.1}%",
+                "{:<10} {:<11} {:>8} {:>12} {:>14.1} {:>11.2} {:>11.3} {:>6} {:>8.1}% {}",
                 t.robot,
                 t.ground,
                 t.episodes,
@@ -116,7 +132,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 t.mean_speed_ratio,
                 t.mean_abs_error,
                 t.falls,
-                100.0 * t.fall_rate
+                100.0 * t.fall_rate,
+                causes.join(" ")
+                    + &t.swing_peak_m
+                        .map(|h| format!(" {:>4.1}", 100.0 * h))
+                        .concat()
             );
             rows.push(t);
         }

@@ -14,7 +14,7 @@ use crate::obs::SensorLayout;
 use crate::sensors::{CameraSpec, HeightScan, StripCache};
 use crate::task::{Episode, Outcome};
 use crate::terrain::{Subfield, TerrainGrid};
-pub use quadruped::{Bodies, QuadStart, QuadStepInfo, QuadrupedEnv};
+pub use quadruped::{Bodies, QuadStart, QuadStepInfo, QuadrupedEnv, CONTACT_SLACK};
 use rayon::prelude::*;
 use slot::{Context, Slot};
 use std::sync::Arc;

@@ -27,6 +27,7 @@ use crate::task::curriculum;
 use crate::task::locomotion::{next_level, reward, sample_command, CommandedPose, LocoState};
 use crate::task::quad_nav::route_command;
 use crate::task::reward::{StepState, Terms};
+use crate::task::Fall;
 use crate::terrain::{HardGrid, Raster, RouteField, RouteHint};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -41,7 +42,7 @@ const TROT: [f32; 4] = [0.0, 0.5, 0.5, 0.0];
 /// A base tilted further than this from upright (cos of 60°) has fallen.
 const FALLEN_UP_Z: f32 = 0.5;
 /// A foot whose sphere is within this of the ground under it is in contact, m.
-const CONTACT_SLACK: f32 = 0.01;
+pub const CONTACT_SLACK: f32 = 0.01;
 
 /// The bodies the envs draw.
 #[derive(Clone, Debug)]
@@ -71,7 +72,8 @@ pub struct QuadStart {
 pub struct QuadStepInfo {
     /// The episode ended (time-out, fall, off the field or blow-up) and a new one began.
     pub reset: bool,
-    pub fell: bool,
+    /// What felled the body, where it fell (a blow-up is not a fall here: `blew_up`).
+    pub fall: Option<Fall>,
     pub blew_up: bool,
     /// Training: the step's reward; at an episode's end the task's success (locomotion: it did
     /// not fall; navigation: it ended within the goal tolerance) and its score as a share of
@@ -87,6 +89,12 @@ pub struct QuadStepInfo {
     pub collided: bool,
     /// The level of the subfield the step was taken on.
     pub level: usize,
+}
+
+impl QuadStepInfo {
+    pub fn fell(&self) -> bool {
+        self.fall.is_some()
+    }
 }
 
 /// What every env reads and none writes.
@@ -401,6 +409,13 @@ impl QuadrupedEnv {
         self.slots[i].field
     }
 
+    /// Env `i`'s foot spheres' heights over the ground beneath them, m (FL, FR, RL, RR); a
+    /// foot within `CONTACT_SLACK` is in contact.
+    pub fn foot_clearance(&self, i: usize) -> [f32; LEGS] {
+        let s = &self.slots[i];
+        s.foot_clearance(&self.ctx.grid.fields[s.field].raster)
+    }
+
     pub fn grid(&self) -> &HardGrid {
         &self.ctx.grid
     }
@@ -622,14 +637,25 @@ impl Slot {
                 k.z - raster.height_at(k.x, k.y) < self.body.foot_radius
             })
             .count();
-        let fell = !blew_up && (up < FALLEN_UP_Z || knees > 0 || self.base_touches(raster));
+        let fall = if blew_up {
+            None
+        } else if up < FALLEN_UP_Z {
+            Some(Fall::Tilted)
+        } else if self.base_touches(raster) {
+            Some(Fall::Base)
+        } else if knees > 0 {
+            Some(Fall::Knee)
+        } else {
+            None
+        };
+        let fell = fall.is_some();
         let margin = 0.5;
         let off = !(margin..raster.size() - margin).contains(&p.x)
             || !(margin..raster.size() - margin).contains(&p.y);
         let timeout = self.steps as usize >= ctx.cfg.episode_steps();
         let mut info = QuadStepInfo {
             reset: blew_up || fell || off || timeout,
-            fell,
+            fall,
             blew_up,
             time_out: !(blew_up || fell) && (off || timeout),
             out_of_bounds: !(blew_up || fell) && off,
@@ -670,7 +696,7 @@ impl Slot {
             self.tracking_sum += lin;
         }
         if info.reset {
-            info.success = !(info.fell || info.blew_up);
+            info.success = !(info.fell() || info.blew_up);
             info.share = self.tracking_sum / self.steps.max(1) as f32;
             let p = self.sim.base_pose().translation;
             let walked = (p.x - self.start.0).hypot(p.y - self.start.1);
@@ -742,7 +768,7 @@ impl Slot {
                 self.level,
                 ctx.grid.rows,
                 distance,
-                info.out_of_bounds || info.fell || info.blew_up,
+                info.out_of_bounds || info.fell() || info.blew_up,
                 &mut self.rng,
             );
         }
@@ -760,6 +786,14 @@ impl Slot {
     }
 
     /// Whether a corner of the base's box is at or below the ground under it.
+    /// Each foot sphere's height over the ground beneath it, m (FL, FR, RL, RR).
+    fn foot_clearance(&self, raster: &Raster) -> [f32; LEGS] {
+        std::array::from_fn(|leg| {
+            let f = self.sim.foot_position(leg);
+            f.z - raster.height_at(f.x, f.y) - self.body.foot_radius
+        })
+    }
+
     fn base_touches(&self, raster: &Raster) -> bool {
         self.sim
             .base_corners()
@@ -783,10 +817,7 @@ impl Slot {
         let inv = pose.rotation.inverse();
         let (v, w) = self.sim.base_velocity();
         let js = self.sim.joint_state();
-        let foot_clearance: [f32; LEGS] = std::array::from_fn(|leg| {
-            let f = self.sim.foot_position(leg);
-            f.z - raster.height_at(f.x, f.y) - b.foot_radius
-        });
+        let foot_clearance = self.foot_clearance(raster);
         let contact = foot_clearance.map(|c| c < CONTACT_SLACK);
         let clock: [f32; LEGS] = std::array::from_fn(|leg| self.clock(leg));
         let mut first_contact = [false; LEGS];

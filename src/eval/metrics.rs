@@ -4,6 +4,7 @@
 
 use super::failure::TrialClass;
 use crate::config::TerrainKind;
+use crate::task::Fall;
 use serde::Serialize;
 
 /// One trial's outcome.
@@ -27,8 +28,8 @@ pub struct TrialResult {
     pub time_to_fall: Option<f32>,
     pub final_distance: f32,
     pub out_of_bounds: bool,
-    /// A quadruped that fell (which ends its trial as a failure).
-    pub fell: bool,
+    /// What felled a quadruped that fell (which ends its trial as a failure).
+    pub fall: Option<Fall>,
     /// Ended early, having rested at the goal for 1 s.
     pub rested: bool,
     pub steps: u32,
@@ -37,6 +38,10 @@ pub struct TrialResult {
 }
 
 impl TrialResult {
+    pub fn fell(&self) -> bool {
+        self.fall.is_some()
+    }
+
     /// This trial's term of SPL: Sᵢ ℓᵢ / max(pᵢ, ℓᵢ).
     pub fn spl(&self) -> f32 {
         if self.success {

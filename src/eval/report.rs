@@ -3,6 +3,7 @@
 
 use super::failure::TrialClass;
 use super::metrics::{mean, median, spl, success_rate, TrialResult};
+use crate::task::Fall;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -36,6 +37,8 @@ pub struct Summary {
     /// time into the trial at which they fell, s.
     pub fall_rate: f64,
     pub time_to_fall_s: Option<f64>,
+    /// The share of trials felled by each cause (`task::Fall`); they sum to `fall_rate`.
+    pub falls_by_cause: BTreeMap<Fall, f64>,
     /// The share of trials that fell after having come within the goal tolerance (a fall
     /// while stopping or standing at the goal).
     pub fell_after_arrival: f64,
@@ -54,6 +57,7 @@ pub struct KindFigures {
     pub sr: f64,
     pub spl: f64,
     pub fall_rate: f64,
+    pub falls_by_cause: BTreeMap<Fall, f64>,
 }
 
 impl KindFigures {
@@ -63,12 +67,26 @@ impl KindFigures {
             sr: success_rate(results),
             spl: spl(results),
             fall_rate: fall_rate(results),
+            falls_by_cause: falls_by_cause(results),
         }
     }
 }
 
 fn fall_rate(results: &[TrialResult]) -> f64 {
-    mean(results.iter().map(|r| r.fell as u8 as f64))
+    mean(results.iter().map(|r| r.fell() as u8 as f64))
+}
+
+/// The share of `results` felled by each cause, every cause listed.
+fn falls_by_cause(results: &[TrialResult]) -> BTreeMap<Fall, f64> {
+    Fall::ALL
+        .iter()
+        .map(|&c| {
+            (
+                c,
+                mean(results.iter().map(|r| (r.fall == Some(c)) as u8 as f64)),
+            )
+        })
+        .collect()
 }
 
 impl Summary {
@@ -109,11 +127,12 @@ impl Summary {
             geodesic_m: mean(results.iter().map(|r| r.geodesic as f64)),
             out_of_bounds: results.iter().filter(|r| r.out_of_bounds).count(),
             fall_rate: fall_rate(results),
+            falls_by_cause: falls_by_cause(results),
             time_to_fall_s: median(results.iter().filter_map(|r| r.time_to_fall)),
             fell_after_arrival: mean(
                 results
                     .iter()
-                    .map(|r| (r.fell && r.time_to_goal.is_some()) as u8 as f64),
+                    .map(|r| (r.fell() && r.time_to_goal.is_some()) as u8 as f64),
             ),
             infeasible,
             wall_s,
@@ -161,25 +180,41 @@ pub fn level_table(s: &Summary) -> String {
     out
 }
 
-/// A row per terrain kind of the layouts: trials, SR (%), SPL and falls (%); empty where the
-/// trials carry no kind (wheels).
+/// A row per terrain kind of the layouts and one for all: trials, SR (%), SPL, falls (%) and
+/// falls by cause (% of the row's trials); empty where the trials carry no kind (wheels).
 pub fn kind_table(s: &Summary) -> String {
     if s.per_kind.is_empty() {
         return String::new();
     }
     let mut out = format!("{} on {}, per terrain kind\n", s.policy, s.robot);
     out += &format!(
-        "{:<16} {:>6} {:>6} {:>6} {:>7}\n",
+        "{:<16} {:>6} {:>6} {:>6} {:>7}",
         "kind", "trials", "SR %", "SPL", "falls %"
     );
-    for (kind, k) in &s.per_kind {
+    for c in Fall::ALL {
+        out += &format!(" {:>8}", c.name());
+    }
+    out += "\n";
+    let rows = s.per_kind.iter().map(|(kind, k)| (*kind, k));
+    let all = KindFigures {
+        trials: s.trials,
+        sr: s.sr,
+        spl: s.spl,
+        fall_rate: s.fall_rate,
+        falls_by_cause: s.falls_by_cause.clone(),
+    };
+    for (kind, k) in rows.chain([("all", &all)]) {
         out += &format!(
-            "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1}\n",
+            "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1}",
             k.trials,
             100.0 * k.sr,
             k.spl,
             100.0 * k.fall_rate
         );
+        for c in Fall::ALL {
+            out += &format!(" {:>8.1}", 100.0 * k.falls_by_cause[&c]);
+        }
+        out += "\n";
     }
     out
 }

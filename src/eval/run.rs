@@ -252,15 +252,18 @@ pub fn drive(
             let ended = outcome != Outcome::Running || rested;
             if ended {
                 r.out_of_bounds = outcome == Outcome::OutOfBounds;
-                r.fell = outcome == Outcome::Fell;
-                r.time_to_fall = r.fell.then_some(r.steps as f32 * scene.control_dt);
+                r.fall = match outcome {
+                    Outcome::Fell(fall) => Some(fall),
+                    _ => None,
+                };
+                r.time_to_fall = r.fell().then_some(r.steps as f32 * scene.control_dt);
                 r.final_distance = distance;
-                r.success = !r.out_of_bounds && !r.fell && distance <= tolerance;
+                r.success = !r.out_of_bounds && !r.fell() && distance <= tolerance;
                 r.rested = rested;
                 r.class = classify(
                     Ending {
                         out_of_bounds: r.out_of_bounds,
-                        fell: r.fell,
+                        fell: r.fell(),
                         success: r.success,
                         rested: r.rested,
                         reached: r.time_to_goal.is_some(),

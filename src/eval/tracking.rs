@@ -1,19 +1,23 @@
-//! `xnav track`: how closely a locomotion policy follows forward velocity commands, on flat or
-//! rough ground. Each episode a named body (as built: nominal gains, friction and mass, no
-//! pushes) gets one forward command drawn uniformly from a speed range, stands up to it for
-//! `settle_s`, and is measured for `measure_s`: the relative error of its mean forward speed,
-//! and whether it fell (base or knee on the ground, or tilted past 60°) before the end.
+//! `xnav track`: how closely a locomotion policy follows forward velocity commands, on flat
+//! ground or on the easier half of a hard terrain's levels. Each episode a named body (as
+//! built: nominal gains, friction and mass, no pushes) gets one forward command drawn
+//! uniformly from a speed range, stands up to it for `settle_s`, and is measured for
+//! `measure_s`: the relative error of its mean forward speed, and whether it fell (base or
+//! knee on the ground, or tilted past 60°) before the end, what felled it, and how high each
+//! foot swung.
 
 use super::legs::protocol_ground;
 use crate::config::{SizeClass, TerrainKind};
-use crate::embodiment::{QuadrupedBody, JOINTS};
-use crate::env::{Bodies, QuadrupedEnv};
+use crate::embodiment::{QuadrupedBody, JOINTS, LEGS};
+use crate::env::{Bodies, QuadrupedEnv, CONTACT_SLACK};
 use crate::error::Result;
 use crate::policy::LocoPolicy;
+use crate::task::Fall;
 use crate::terrain::HardGrid;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// Subfield edge for tracking, m: room to walk 1 m/s for 6 s from the centre in any heading.
@@ -56,6 +60,12 @@ pub struct Tracking {
     pub mean_lateral: f32,
     pub falls: usize,
     pub fall_rate: f32,
+    /// The falls by what felled the body (`task::Fall`), every cause listed.
+    pub falls_by_cause: BTreeMap<Fall, usize>,
+    /// Mean peak height of each foot's swings in the measured seconds (FL, FR, RL, RR), m:
+    /// the highest the foot sphere rose over the ground beneath it between leaving contact
+    /// and touching down again.
+    pub swing_peak_m: [f32; LEGS],
 }
 
 /// Runs `spec.episodes` episodes of `body` in parallel under `policy`.
@@ -70,7 +80,8 @@ pub fn track(
     cfg.env.seed = spec.seed;
     cfg.domain_rand.nominal();
     cfg.terrain.subfield_size = FIELD;
-    // Rough ground: its easier half of levels (slopes up to about 0.27 rad); flat has one.
+    // A hard terrain: its easier half of levels (rough ground's slopes up to about 0.27 rad);
+    // flat has one.
     cfg.terrain.initial_level_max = cfg.terrain.rows / 2 - 1;
     let grid = Arc::new(HardGrid::of_kind(
         &cfg.terrain,
@@ -91,9 +102,11 @@ pub fn track(
     let settle = (spec.settle_s / dt).round() as usize;
     let steps = settle + (spec.measure_s / dt).round() as usize;
     let mut actions = vec![0.0; JOINTS * n];
-    let mut fell = vec![false; n];
+    let mut fell: Vec<Option<Fall>> = vec![None; n];
     let mut ended = vec![false; n];
     let mut sum = vec![(0.0f32, 0.0f32); n];
+    let mut peak = vec![[0.0f32; LEGS]; n];
+    let mut swings = [(0.0f32, 0usize); LEGS];
     for step in 0..steps {
         policy.act(env.layout(), env.obs(), &mut actions);
         env.step(&actions);
@@ -104,10 +117,23 @@ pub fn track(
             }
             if info.reset {
                 ended[i] = true;
-                fell[i] = info.fell || info.blew_up;
+                fell[i] = if info.blew_up {
+                    Some(Fall::BlownUp)
+                } else {
+                    info.fall
+                };
                 continue;
             }
             if step >= settle {
+                for (leg, c) in env.foot_clearance(i).into_iter().enumerate() {
+                    if c >= CONTACT_SLACK {
+                        peak[i][leg] = peak[i][leg].max(c);
+                    } else if peak[i][leg] > 0.0 {
+                        swings[leg].0 += peak[i][leg];
+                        swings[leg].1 += 1;
+                        peak[i][leg] = 0.0;
+                    }
+                }
                 let pose = env.sim(i).base_pose();
                 let v = pose.rotation.inverse() * env.sim(i).base_velocity().0;
                 sum[i].0 += v.x;
@@ -116,15 +142,19 @@ pub fn track(
         }
     }
     let measured = (steps - settle) as f32;
-    let standing: Vec<usize> = (0..n).filter(|&i| !fell[i]).collect();
+    let standing: Vec<usize> = (0..n).filter(|&i| fell[i].is_none()).collect();
     let mean = |f: &dyn Fn(usize) -> f32| {
         standing.iter().map(|&i| f(i)).sum::<f32>() / standing.len().max(1) as f32
     };
     let vx = |i: usize| sum[i].0 / measured;
-    let falls = fell.iter().filter(|&&f| f).count();
+    let falls = fell.iter().filter(|f| f.is_some()).count();
+    let falls_by_cause = Fall::ALL
+        .iter()
+        .map(|&c| (c, fell.iter().filter(|&&f| f == Some(c)).count()))
+        .collect();
     Ok(Tracking {
         robot: robot.to_string(),
-        ground: format!("{:?}", spec.ground).to_lowercase(),
+        ground: spec.ground.name().to_string(),
         episodes: n,
         speeds: spec.speeds,
         mean_speed_error: mean(&|i| (vx(i) - commands[i]).abs() / commands[i]),
@@ -133,5 +163,7 @@ pub fn track(
         mean_lateral: mean(&|i| (sum[i].1 / measured).abs()),
         falls,
         fall_rate: falls as f32 / n as f32,
+        falls_by_cause,
+        swing_peak_m: swings.map(|(total, count)| total / count.max(1) as f32),
     })
 }

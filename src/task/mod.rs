@@ -33,10 +33,37 @@ pub enum Outcome {
     /// The body left its subfield.
     OutOfBounds,
     /// A quadruped fell: its base or a knee touched the ground, or its base tilted past 60°.
-    Fell,
+    Fell(Fall),
     /// Training only: the body rested at the goal for `SETTLE_STEPS`, which ends the episode as
     /// it ends an evaluation trial.
     Settled,
+}
+
+/// What felled a quadruped, the first of the checks that held (`env::quadruped`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fall {
+    /// Its base tilted past 60° from upright.
+    Tilted,
+    /// A corner of its base box reached the ground.
+    Base,
+    /// A knee (a thigh's end) reached the ground, the base upright and clear.
+    Knee,
+    /// Its world blew up (non-finite or runaway state), which the evaluation counts as a fall.
+    BlownUp,
+}
+
+impl Fall {
+    pub const ALL: [Fall; 4] = [Fall::Tilted, Fall::Base, Fall::Knee, Fall::BlownUp];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Fall::Tilted => "tilted",
+            Fall::Base => "base",
+            Fall::Knee => "knee",
+            Fall::BlownUp => "blown_up",
+        }
+    }
 }
 
 /// A trial (and a training episode) ends once the robot has rested this many control steps
