@@ -72,7 +72,7 @@ pub struct QuadStart {
 pub struct QuadStepInfo {
     /// The episode ended (time-out, fall, off the field or blow-up) and a new one began.
     pub reset: bool,
-    /// What felled the body, where it fell (a blow-up is not a fall here: `blew_up`).
+    /// What felled the body, if it fell (a blown-up world is `blew_up`, not a fall).
     pub fall: Option<Fall>,
     pub blew_up: bool,
     /// Training: the step's reward; at an episode's end the task's success (locomotion: it did
