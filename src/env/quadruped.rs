@@ -95,6 +95,16 @@ impl QuadStepInfo {
     pub fn fell(&self) -> bool {
         self.fall.is_some()
     }
+
+    /// What ends an evaluation's trial or episode as a fall: the body's fall, or a blown-up
+    /// world as `Fall::BlownUp`.
+    pub fn counted_fall(&self) -> Option<Fall> {
+        if self.blew_up {
+            Some(Fall::BlownUp)
+        } else {
+            self.fall
+        }
+    }
 }
 
 /// What every env reads and none writes.
@@ -785,7 +795,6 @@ impl Slot {
             })
     }
 
-    /// Whether a corner of the base's box is at or below the ground under it.
     /// Each foot sphere's height over the ground beneath it, m (FL, FR, RL, RR).
     fn foot_clearance(&self, raster: &Raster) -> [f32; LEGS] {
         std::array::from_fn(|leg| {
@@ -794,6 +803,7 @@ impl Slot {
         })
     }
 
+    /// Whether a corner of the base's box is at or below the ground under it.
     fn base_touches(&self, raster: &Raster) -> bool {
         self.sim
             .base_corners()

@@ -26,7 +26,7 @@ use crate::env::{QuadStart, QuadrupedEnv};
 use crate::error::{Error, Result};
 use crate::obs::SensorLayout;
 use crate::policy::{Embodiment, LocoPolicy, Policy};
-use crate::task::{Fall, Outcome};
+use crate::task::Outcome;
 use crate::terrain::{layout_seed, HardGrid, Raster};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -192,9 +192,7 @@ impl TrialEnv for LeggedTrials<'_> {
         self.env.step(&self.joints);
         self.steps += 1;
         for (s, info) in self.status.iter_mut().zip(self.env.infos()) {
-            let outcome = if info.blew_up {
-                Outcome::Fell(Fall::BlownUp)
-            } else if let Some(fall) = info.fall {
+            let outcome = if let Some(fall) = info.counted_fall() {
                 Outcome::Fell(fall)
             } else if info.out_of_bounds {
                 Outcome::OutOfBounds

@@ -78,14 +78,10 @@ fn fall_rate(results: &[TrialResult]) -> f64 {
 
 /// The share of `results` felled by each cause, every cause listed.
 fn falls_by_cause(results: &[TrialResult]) -> BTreeMap<Fall, f64> {
-    Fall::ALL
-        .iter()
-        .map(|&c| {
-            (
-                c,
-                mean(results.iter().map(|r| (r.fall == Some(c)) as u8 as f64)),
-            )
-        })
+    let n = results.len().max(1) as f64;
+    Fall::tally(results.iter().map(|r| r.fall))
+        .into_iter()
+        .map(|(c, k)| (c, k as f64 / n))
         .collect()
 }
 

@@ -102,7 +102,7 @@ pub fn track(
     let settle = (spec.settle_s / dt).round() as usize;
     let steps = settle + (spec.measure_s / dt).round() as usize;
     let mut actions = vec![0.0; JOINTS * n];
-    let mut fell: Vec<Option<Fall>> = vec![None; n];
+    let mut fall: Vec<Option<Fall>> = vec![None; n];
     let mut ended = vec![false; n];
     let mut sum = vec![(0.0f32, 0.0f32); n];
     let mut peak = vec![[0.0f32; LEGS]; n];
@@ -117,11 +117,7 @@ pub fn track(
             }
             if info.reset {
                 ended[i] = true;
-                fell[i] = if info.blew_up {
-                    Some(Fall::BlownUp)
-                } else {
-                    info.fall
-                };
+                fall[i] = info.counted_fall();
                 continue;
             }
             if step >= settle {
@@ -142,16 +138,13 @@ pub fn track(
         }
     }
     let measured = (steps - settle) as f32;
-    let standing: Vec<usize> = (0..n).filter(|&i| fell[i].is_none()).collect();
+    let standing: Vec<usize> = (0..n).filter(|&i| fall[i].is_none()).collect();
     let mean = |f: &dyn Fn(usize) -> f32| {
         standing.iter().map(|&i| f(i)).sum::<f32>() / standing.len().max(1) as f32
     };
     let vx = |i: usize| sum[i].0 / measured;
-    let falls = fell.iter().filter(|f| f.is_some()).count();
-    let falls_by_cause = Fall::ALL
-        .iter()
-        .map(|&c| (c, fell.iter().filter(|&&f| f == Some(c)).count()))
-        .collect();
+    let falls = fall.iter().filter(|f| f.is_some()).count();
+    let falls_by_cause = Fall::tally(fall);
     Ok(Tracking {
         robot: robot.to_string(),
         ground: spec.ground.name().to_string(),

@@ -11,6 +11,7 @@ use crate::embodiment::uniform;
 use crate::policy::wrap_angle;
 use crate::terrain::Subfield;
 use rand::Rng;
+use std::collections::BTreeMap;
 
 /// One episode's task.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,6 +56,15 @@ pub enum Fall {
 
 impl Fall {
     pub const ALL: [Fall; 4] = [Fall::Tilted, Fall::Base, Fall::Knee, Fall::BlownUp];
+
+    /// How many of `falls` each cause felled, every cause listed.
+    pub fn tally(falls: impl IntoIterator<Item = Option<Fall>>) -> BTreeMap<Fall, usize> {
+        let mut counts: BTreeMap<Fall, usize> = Fall::ALL.iter().map(|&c| (c, 0)).collect();
+        for f in falls.into_iter().flatten() {
+            *counts.entry(f).or_default() += 1;
+        }
+        counts
+    }
 
     pub fn name(self) -> &'static str {
         match self {
