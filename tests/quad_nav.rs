@@ -1,6 +1,7 @@
 //! The quadruped navigation task: its rows carry the goal, the route hint and the route
 //! command; a navigation expert warm-starts from a locomotion checkpoint and then walks as
-//! that policy did; a configuration that names the task needs its table.
+//! that policy did, as a warm start onto another action scale asks for the same joint targets;
+//! a configuration that names the task needs its table.
 
 mod common;
 
@@ -193,6 +194,41 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
         .err()
         .expect("narrower rows");
     assert!(err.to_string().contains("observation layout"), "{err}");
+}
+
+/// `--init` from the small class (0.25 rad per unit of action) into the large class's file
+/// (0.5 rad) halves the actions' means and standard deviations: the policy asks for the joint
+/// targets it asked for before.
+#[test]
+fn a_warm_start_onto_another_action_scale_asks_for_the_same_joint_targets() {
+    let small_cfg = tiny("quad_loco_small.toml");
+    let large_cfg = tiny("quad_loco_large.toml");
+    let ratio = {
+        use xnav::obs::ExpertSpec;
+        small_cfg.action_scale() / large_cfg.action_scale()
+    };
+    assert_eq!(ratio, 0.5, "the shipped files' scales changed");
+    let mut small = Trainer::new(&small_cfg).unwrap();
+    let s = small.iteration();
+    let stem = common::scratch("quad-nav", "scale").join("iter_1");
+    let weights = save_checkpoint(&small, &stem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+    let large = warm_trainer(&large_cfg, &weights).unwrap();
+
+    let d = small.layout.len;
+    assert_eq!(large.layout.len, d);
+    let dev = train_device();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let n = 5;
+    let rows: Vec<f32> = (0..n * d).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let before = values(small.ppo.model.policy(matrix(rows.clone(), n, d, &dev)).mean);
+    let after = values(large.ppo.model.policy(matrix(rows, n, d, &dev)).mean);
+    for (a, b) in before.iter().zip(&after) {
+        assert!((ratio * a - b).abs() < 1e-5, "{a} x {ratio} against {b}");
+    }
+    for (a, b) in small.ppo.model.std().iter().zip(large.ppo.model.std()) {
+        assert!((ratio * a - b).abs() < 1e-5, "std {a} x {ratio} against {b}");
+    }
 }
 
 /// `expert = "quadruped-navigation"` needs its `[navigation]` table, and a locomotion file

@@ -28,7 +28,8 @@ pub struct Args {
     resume: Option<PathBuf>,
     /// Start a new run (iteration 0, fresh optimiser, curriculum and normaliser) from the weights
     /// of another run's checkpoint that reads the same observation rows: a warm start, e.g. the
-    /// large-class locomotion policy from the small one.
+    /// large-class locomotion policy from the small one (its actions rescaled to the file's
+    /// action scale, so that it asks for the joint targets it asked for).
     #[arg(long, value_name = "CKPT", conflicts_with = "resume")]
     init: Option<PathBuf>,
 }

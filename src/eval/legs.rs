@@ -400,7 +400,10 @@ pub fn evaluate_legs(
             protocol.seed,
         ));
         let limits = command_limits(walker);
-        let drawn = draw_trials(protocol, task, &sim, &grid, robot, limits);
+        let mut drawn = draw_trials(protocol, task, &sim, &grid, robot, limits);
+        for s in &mut drawn.starts {
+            s.body = walker.drives(&s.body);
+        }
         let robots_seen: Vec<Embodiment> = drawn
             .starts
             .iter()

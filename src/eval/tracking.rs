@@ -88,6 +88,7 @@ pub fn track(
         &cfg.hard_terrain,
         spec.ground,
     ));
+    let body = policy.drives(&body);
     let mut env = QuadrupedEnv::new(&cfg, grid, Bodies::Named(body), false)?;
     let n = env.num_envs();
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);

@@ -288,7 +288,8 @@ fn loco_model(p: LocoPolicy, name: &str) -> Result<(String, Vec<u8>, Value)> {
         output: "12 joint actions, legs FL, FR, RL, RR, each hip abduction, hip flexion, knee",
         postprocess: json!({
             "joint_targets": format!(
-                "q*_j = default_pose_j + action_scale × clamp(a_j, ±{}), with the robot's default pose and action scale (its sidecar, e.g. assets/robots/go2.toml), tracked by the joint PD controller",
+                "q*_j = default_pose_j + {} × clamp(a_j, ±{}), with the robot's default pose (its sidecar, e.g. assets/robots/go2.toml), tracked by the joint PD controller",
+                p.meta.config.action_scale(),
                 p.meta.config.command.action_clip
             ),
         }),

@@ -60,6 +60,17 @@ impl ActorCritic {
         }
     }
 
+    /// The same policy for actions measured in units `factor` times the size of its own: the
+    /// mean and the standard deviation scaled by `factor`, the critic unchanged (a warm start
+    /// across a change of action scale: joint target = default + scale × action).
+    pub fn scale_actions(self, factor: f32) -> Self {
+        ActorCritic {
+            actor: self.actor.scale_output(factor),
+            critic: self.critic,
+            log_std: Param::from_tensor((self.log_std.val() + factor.ln()).detach()),
+        }
+    }
+
     /// π(·|o) for a batch of normalised observations `[n, obs]`.
     pub fn policy(&self, obs: Tensor<2>) -> Gaussian {
         Gaussian {

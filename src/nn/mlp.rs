@@ -49,6 +49,18 @@ impl Mlp {
         self
     }
 
+    /// The same network with its output multiplied by `factor` (its last layer's weights and
+    /// bias scaled).
+    pub fn scale_output(mut self, factor: f32) -> Self {
+        let last = self.layers.last_mut().expect("an MLP has a layer");
+        last.weight = Param::from_tensor((last.weight.val() * factor).detach());
+        last.bias = last
+            .bias
+            .take()
+            .map(|b| Param::from_tensor((b.val() * factor).detach()));
+        self
+    }
+
     /// Its linear layers, first to last, and the activation between them (for `export`).
     pub fn parts(&self) -> (&[Linear], &Activation) {
         (&self.layers, &self.activation)

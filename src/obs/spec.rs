@@ -56,6 +56,11 @@ pub trait ExpertSpec:
     fn layout(&self) -> Self::Layout;
     /// Its networks.
     fn net(&self) -> &NetConfig;
+    /// What one unit of its action means in the body's own units: 1 for a command, the size
+    /// class's `action_scale` (radians of joint target per unit) for legs.
+    fn action_scale(&self) -> f32 {
+        1.0
+    }
 
     /// Values in one row of `layout`.
     fn row_len(layout: &Self::Layout) -> usize {
@@ -99,5 +104,9 @@ impl ExpertSpec for crate::config::LocoConfig {
 
     fn net(&self) -> &NetConfig {
         &self.policy
+    }
+
+    fn action_scale(&self) -> f32 {
+        self.sim.ranges().action_scale
     }
 }

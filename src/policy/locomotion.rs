@@ -6,12 +6,13 @@
 
 use super::expert::{expert_network, ExpertMeta};
 use crate::config::{LocoConfig, SizeClass};
-use crate::embodiment::JOINTS;
+use crate::embodiment::{QuadrupedBody, JOINTS};
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic};
-use crate::obs::QuadLayout;
+use crate::obs::{ExpertSpec, QuadLayout};
 use crate::run::checkpoint::load_meta;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 pub struct LocoPolicy {
     model: ActorCritic,
@@ -99,6 +100,15 @@ impl LocoPolicy {
     /// The size class it was trained on.
     pub fn class(&self) -> SizeClass {
         self.meta.config.sim.bodies.class
+    }
+
+    /// `body` as this policy drives it: joint target = default + the policy's action scale (its
+    /// size class's in training) × action, whatever scale the body's own file gives.
+    pub fn drives(&self, body: &QuadrupedBody) -> Arc<QuadrupedBody> {
+        Arc::new(QuadrupedBody {
+            action_scale: self.meta.config.action_scale(),
+            ..body.clone()
+        })
     }
 
     /// Whether rows of `layout` begin with the row it reads (the same height scan; rays, which

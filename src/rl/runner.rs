@@ -175,7 +175,9 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 /// that this configuration's extend (`RowLayout::extends`: the networks then widen, the new
 /// inputs' weights zero). The normaliser starts from the policy's moments on its inputs (0
 /// and 1 on new ones) with a count of zero, so that the run's first rows replace them: the
-/// policy as it stands acts as it did, and the run standardises over its own envs.
+/// policy as it stands acts as it did, and the run standardises over its own envs. Where the
+/// configuration's action scale differs from the policy's, its actions are rescaled to ask for
+/// the same joint targets (`ActorCritic::scale_actions`).
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
     let mut trainer = Trainer::new(cfg)?;
     let meta = fitting_meta(&trainer, weights, true)?;
@@ -184,7 +186,9 @@ pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>>
     n.mean[..from].copy_from_slice(&meta.normalizer.mean);
     n.var[..from].copy_from_slice(&meta.normalizer.var);
     let blank = ActorCritic::new(from, C::ACTIONS, cfg.net(), &train_device());
-    let model = load_weights(blank, weights, None)?.widen(to - from);
+    let model = load_weights(blank, weights, None)?
+        .widen(to - from)
+        .scale_actions(meta.config.action_scale() / cfg.action_scale());
     trainer.warm_start(model, weights.display().to_string(), meta.iteration);
     Ok(trainer)
 }
