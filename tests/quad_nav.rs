@@ -221,13 +221,22 @@ fn a_warm_start_onto_another_action_scale_asks_for_the_same_joint_targets() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
     let n = 5;
     let rows: Vec<f32> = (0..n * d).map(|_| rng.random_range(-2.0..2.0)).collect();
-    let before = values(small.ppo.model.policy(matrix(rows.clone(), n, d, &dev)).mean);
+    let before = values(
+        small
+            .ppo
+            .model
+            .policy(matrix(rows.clone(), n, d, &dev))
+            .mean,
+    );
     let after = values(large.ppo.model.policy(matrix(rows, n, d, &dev)).mean);
     for (a, b) in before.iter().zip(&after) {
         assert!((ratio * a - b).abs() < 1e-5, "{a} x {ratio} against {b}");
     }
     for (a, b) in small.ppo.model.std().iter().zip(large.ppo.model.std()) {
-        assert!((ratio * a - b).abs() < 1e-5, "std {a} x {ratio} against {b}");
+        assert!(
+            (ratio * a - b).abs() < 1e-5,
+            "std {a} x {ratio} against {b}"
+        );
     }
 }
 
