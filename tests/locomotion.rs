@@ -58,13 +58,17 @@ fn one_trainer_runs_wheels_and_legs_and_resumes_both() {
     assert_eq!(state.iteration, 2);
     assert_eq!(resumed.normalizer, legs.normalizer);
     assert_eq!(resumed.layout, legs.layout);
-    // A warm start takes the weights, and nothing else, into a fresh run of the other class.
+    // A warm start takes the weights, and nothing else, into a fresh run of the other class,
+    // its action noise rescaled onto that class's action scale.
     let mut large = loco.clone();
     large.sim.bodies.class = SizeClass::Large;
     let warm = warm_trainer(&large, &weights).unwrap();
     assert_eq!(warm.iteration, 0);
     assert_ne!(legs.ppo.model.std(), vec![loco.policy.init_std; JOINTS]);
-    assert_eq!(warm.ppo.model.std(), legs.ppo.model.std());
+    let ratio = loco.sim.small.action_scale / loco.sim.large.action_scale;
+    for (w, l) in warm.ppo.model.std().iter().zip(legs.ppo.model.std()) {
+        assert!((w - ratio * l).abs() < 1e-6, "{w} against {ratio} x {l}");
+    }
     assert_eq!(warm.normalizer.count, 0);
 
     let mut wheels = WheelConfig::shipped();
