@@ -51,21 +51,28 @@ fn tiny_config(dir: &Path, edit: &[(&str, &str)]) -> String {
     path.to_string_lossy().into_owned()
 }
 
+/// `xnav distill --config cfg --out out --iterations n` and `more`: exit code, stdout, stderr.
+fn distill(cfg: &str, out: &Path, iterations: &str, more: &[&str]) -> (i32, String, String) {
+    let out = out.to_string_lossy();
+    let mut args = vec![
+        "distill",
+        "--config",
+        cfg,
+        "--out",
+        &out,
+        "--iterations",
+        iterations,
+    ];
+    args.extend_from_slice(more);
+    xnav(&args)
+}
+
 #[test]
 fn a_run_writes_its_folder_resumes_and_its_checkpoint_drives() {
     let dir = scratch("run");
     let cfg = tiny_config(&dir, &[]);
     let run = dir.join("run");
-    let run_s = run.to_string_lossy().into_owned();
-    let (code, out, err) = xnav(&[
-        "distill",
-        "--config",
-        &cfg,
-        "--out",
-        &run_s,
-        "--iterations",
-        "2",
-    ]);
+    let (code, out, err) = distill(&cfg, &run, "2", &[]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("done after 2 iterations"), "{out}");
     for f in [
@@ -83,17 +90,7 @@ fn a_run_writes_its_folder_resumes_and_its_checkpoint_drives() {
     }
     let ckpt = run.join("checkpoints/latest.safetensors");
     let ckpt_s = ckpt.to_string_lossy().into_owned();
-    let (code, out, err) = xnav(&[
-        "distill",
-        "--config",
-        &cfg,
-        "--out",
-        &run_s,
-        "--iterations",
-        "3",
-        "--resume",
-        &ckpt_s,
-    ]);
+    let (code, out, err) = distill(&cfg, &run, "3", &["--resume", &ckpt_s]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("done after 3 iterations"), "{out}");
     let rows = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
@@ -123,22 +120,64 @@ fn a_run_writes_its_folder_resumes_and_its_checkpoint_drives() {
     }
 }
 
+/// Multi-expert DAgger over wheels and the small quadrupeds: the student drives both kinds,
+/// the run resumes with every env back on its level, and the student learns from the labels.
+#[test]
+fn a_run_with_quadrupeds_distils_both_kinds_and_resumes() {
+    let dir = scratch("legs");
+    let cfg = tiny_config(
+        &dir,
+        &[
+            ("quadruped_small", "\"quad-expert\""),
+            ("quadruped_envs", "3"),
+        ],
+    );
+    let run = dir.join("run");
+    let (code, out, err) = distill(&cfg, &run, "2", &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("done after 2 iterations"), "{out}");
+    let state = std::fs::read_to_string(run.join("checkpoints/latest.train.json")).unwrap();
+    let state: serde_json::Value = serde_json::from_str(&state).unwrap();
+    assert_eq!(state["levels"].as_array().unwrap().len(), 6 + 3);
+    let prov = std::fs::read_to_string(run.join("provenance.json")).unwrap();
+    assert!(
+        prov.contains("\"quadruped_small\": \"quad-expert\""),
+        "{prov}"
+    );
+
+    let ckpt = run.join("checkpoints/latest.safetensors");
+    let (code, out, err) = distill(&cfg, &run, "3", &["--resume", &ckpt.to_string_lossy()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("done after 3 iterations"), "{out}");
+    let rows = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    // Iteration 2 trained on iteration 1's chunks (a resumed run's dataset starts empty).
+    let second = rows.lines().nth(2).unwrap();
+    let loss: f32 = second.split(',').nth(3).unwrap().parse().unwrap();
+    assert!(loss.is_finite() && loss > 0.0, "{second}");
+}
+
+#[test]
+fn a_quadruped_expert_of_the_wrong_class_is_refused() {
+    let dir = scratch("wrong_class");
+    let large = xnav::policy::expert_path(xnav::config::SizeClass::Large);
+    let cfg = tiny_config(
+        &dir,
+        &[
+            ("quadruped_small", &format!("{:?}", large.to_string_lossy())),
+            ("quadruped_envs", "2"),
+        ],
+    );
+    let (code, _, err) = distill(&cfg, &dir.join("run"), "1", &[]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("experts.quadruped_small"), "{err}");
+}
+
 #[test]
 fn offline_bc_runs_with_the_expert_driving() {
     let dir = scratch("bc");
     let cfg = tiny_config(&dir, &[]);
-    let run_s = dir.join("run").to_string_lossy().into_owned();
-    let (code, out, err) = xnav(&[
-        "distill",
-        "--config",
-        &cfg,
-        "--out",
-        &run_s,
-        "--iterations",
-        "1",
-        "--mode",
-        "offline-bc",
-    ]);
+    let (code, out, err) = distill(&cfg, &dir.join("run"), "1", &["--mode", "offline-bc"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("done after 1 iterations"), "{out}");
     let prov = std::fs::read_to_string(dir.join("run/provenance.json")).unwrap();

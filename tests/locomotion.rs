@@ -104,7 +104,7 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
     cfg.sim.domain_rand.push_velocity = 0.0;
     cfg.sim.domain_rand.gain_factor = [1.0, 1.0];
     cfg.sim.hard_terrain.kinds = vec![TerrainKind::Flat];
-    let mut env = QuadrupedEnv::training(&cfg).unwrap();
+    let mut env = QuadrupedEnv::training(&cfg, false).unwrap();
     let n = env.num_envs();
     let zero = vec![0.0; JOINTS * n];
     let mut paid = 0;

@@ -41,7 +41,7 @@ fn tiny(name: &str) -> LocoConfig {
 fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
     let cfg = tiny("quad_small.toml");
     let nav = cfg.navigation.clone().unwrap();
-    let mut env = QuadrupedEnv::training(&cfg).unwrap();
+    let mut env = QuadrupedEnv::training(&cfg, false).unwrap();
     let l = env.layout().clone();
     assert_eq!(l.nav.len(), QUAD_NAV);
     assert_eq!(l.nav.start, l.height_scan.end);

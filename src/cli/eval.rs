@@ -15,7 +15,7 @@ use xnav::eval::{
     LegRobot, Oracle, PathPlot, Protocol, RobotChoice, Summary,
 };
 use xnav::policy::expert::SHIPPED;
-use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy};
+use xnav::policy::{nav_act, Dwa, Expert, LocoPolicy, NavActPolicy, Policy, SHIPPED_EXPERT};
 use xnav::Error;
 
 /// The random quadrupeds of each size class, as `--robot` names them.
@@ -271,8 +271,6 @@ fn classes(legs: &[(String, LegRobot)]) -> Vec<SizeClass> {
 
 /// The (v, ω) policies a quadruped runs walked by a locomotion policy.
 const MODULAR: [&str; 2] = ["dwa", "oracle"];
-/// `--policy` for the shipped quadruped navigation experts.
-const QUAD_EXPERT: &str = "quad-expert";
 
 /// The navigation experts that `--policy name` means on the quadrupeds of `legs`, and the name
 /// reports give them: the shipped one of each size class (`quad-expert`), or one checkpoint.
@@ -280,7 +278,7 @@ fn leg_experts(
     name: &str,
     legs: &[(String, LegRobot)],
 ) -> anyhow::Result<(String, Vec<LocoPolicy>)> {
-    if name == QUAD_EXPERT {
+    if name == SHIPPED_EXPERT {
         let experts = classes(legs)
             .into_iter()
             .map(LocoPolicy::shipped_expert)
@@ -339,7 +337,7 @@ fn load_policy(
     if name == "oracle" {
         return Ok(Box::new(Oracle::new()));
     }
-    if name == QUAD_EXPERT {
+    if name == SHIPPED_EXPERT {
         return Err(Error::Flag {
             flag: format!("--policy {name}"),
             message: "the quadruped navigation experts walk quadrupeds only: pass go2, a1, anymal_b or random-quadruped-small|large as --robot".into(),

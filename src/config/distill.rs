@@ -15,11 +15,40 @@ pub struct DistillConfig {
     pub train: TrainConfig,
 }
 
-/// The expert of each body type: `wheel-expert` (compiled in) or a checkpoint path.
+/// The expert of each body type: `wheel-expert` (compiled in), a checkpoint path or "" (no
+/// wheeled bodies) for wheels; for each quadruped size class `quad-expert` (the shipped navigation expert of the
+/// class), a checkpoint path, or "" (no quadrupeds of that class). The quadruped keys are
+/// absent from checkpoints made before legs joined DAgger: none.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExpertsConfig {
     pub wheeled: String,
+    #[serde(default)]
+    pub quadruped_small: String,
+    #[serde(default)]
+    pub quadruped_large: String,
+}
+
+impl ExpertsConfig {
+    /// The quadruped experts named: their size class, key and name.
+    pub fn quadrupeds(&self) -> Vec<(super::SizeClass, &'static str, &str)> {
+        use super::SizeClass::{Large, Small};
+        [
+            (
+                Small,
+                "experts.quadruped_small",
+                self.quadruped_small.as_str(),
+            ),
+            (
+                Large,
+                "experts.quadruped_large",
+                self.quadruped_large.as_str(),
+            ),
+        ]
+        .into_iter()
+        .filter(|(_, _, name)| !name.is_empty())
+        .collect()
+    }
 }
 
 /// Nav-ACT's sizes (paper §IV-B2).
@@ -75,6 +104,10 @@ pub enum LossKind {
 #[serde(deny_unknown_fields)]
 pub struct DaggerConfig {
     pub num_envs: usize,
+    /// Envs of each quadruped size class that `experts` names (absent from checkpoints made
+    /// before legs joined: none).
+    #[serde(default)]
+    pub quadruped_envs: usize,
     pub steps_per_iteration: usize,
     pub buffer: usize,
     pub batch: usize,
@@ -148,8 +181,8 @@ impl Validate for DistillConfig {
     fn validate(&self, c: &mut Check) {
         c.holds(
             "experts.wheeled",
-            !self.experts.wheeled.is_empty(),
-            "name an expert: wheel-expert or a checkpoint's .safetensors",
+            !self.experts.wheeled.is_empty() || !self.experts.quadrupeds().is_empty(),
+            "name an expert of at least one body kind: wheel-expert or a checkpoint's .safetensors here, or quad-expert as experts.quadruped_small or _large",
         );
         let n = &self.nav_act;
         c.within("nav_act.d_model", n.d_model, 4, 2048);
@@ -168,6 +201,9 @@ impl Validate for DistillConfig {
         c.within("inference.deadband", self.inference.deadband, 0.0, 0.5);
         let d = &self.dagger;
         c.within("dagger.num_envs", d.num_envs, 1, 65536);
+        if !self.experts.quadrupeds().is_empty() {
+            c.within("dagger.quadruped_envs", d.quadruped_envs, 1, 65536);
+        }
         c.within(
             "dagger.steps_per_iteration",
             d.steps_per_iteration,

@@ -1,7 +1,8 @@
-//! One iteration of multi-expert DAgger (paper §IV-B3; Ross et al. 2011): random bodies drive
-//! with Nav-ACT, executing the first action of each chunk (or, with probability β, their
-//! expert's action); every body's own expert, fed the privileged observation, labels each step;
-//! the labelled chunks join the aggregated dataset, and Nav-ACT takes gradient steps on it.
+//! One iteration of multi-expert DAgger (paper §IV-B3; Ross et al. 2011): random bodies of every
+//! kind (`Group`s: wheeled, and quadrupeds of each size class) drive with Nav-ACT, executing the
+//! first action of each chunk (or, with probability β, their expert's action); every body's own
+//! expert, fed the privileged observation, labels each step; the labelled chunks join one
+//! aggregated dataset, and Nav-ACT takes gradient steps on it.
 //!
 //! The gradient steps run on their own thread while the envs collect, so that neither waits
 //! for the other: an iteration's steps train on minibatches drawn from the data aggregated up
@@ -10,28 +11,17 @@
 
 use super::buffer::Aggregate;
 use super::chunks::{ChunkLabels, Sample};
+use super::group::{Group, Unified};
 use super::learner::Learner;
-use crate::config::{DistillConfig, InferenceMode, WheelConfig};
-use crate::embodiment::WheeledBody;
-use crate::env::VecEnv;
+use crate::config::{DistillConfig, InferenceMode};
 use crate::nn::{train_device, NavAct, Normalizer};
 use crate::obs::{UnifiedLayout, UNIFIED_ACTION};
-use crate::policy::expert::{action_of, command};
-use crate::policy::nav_act::{unified_wheeled, NavActMeta, FORMAT};
-use crate::policy::{Embodiment, Expert, NavActPolicy, Policy};
-use crate::task::Outcome;
+use crate::policy::nav_act::{NavActMeta, FORMAT};
+use crate::policy::{Embodiment, NavActPolicy, Policy};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
-
-/// The action dims a wheeled body reads: (v, ω).
-const WHEELED_PART: [f32; UNIFIED_ACTION] = {
-    let mut p = [0.0; UNIFIED_ACTION];
-    p[0] = 1.0;
-    p[1] = 1.0;
-    p
-};
 
 /// Who drives the envs while the expert labels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -76,33 +66,46 @@ pub struct DistillState {
 pub struct Dagger {
     pub cfg: DistillConfig,
     pub mode: Mode,
-    pub env: VecEnv,
-    pub expert: Expert,
+    /// The envs of each body kind with their experts; the student's envs are theirs in turn.
+    groups: Vec<Box<dyn Group>>,
     pub student: NavActPolicy,
     pub learner: Learner,
     pub data: Aggregate,
     labels: ChunkLabels,
-    /// Each env's last executed command as the expert's normalised action (its a_{t−1}).
-    last_share: Vec<[f32; 2]>,
     rng: ChaCha8Rng,
     pub iteration: usize,
     pub env_steps: u64,
 }
 
-fn embodiment(body: &WheeledBody) -> Embodiment {
-    Embodiment {
-        body: body.clone(),
-        ray_origin: (0.0, 0.0),
-    }
+/// The student's index of each group's first env.
+fn firsts(groups: &[Box<dyn Group>]) -> Vec<usize> {
+    groups
+        .iter()
+        .scan(0, |at, g| {
+            let first = *at;
+            *at += g.num_envs();
+            Some(first)
+        })
+        .collect()
+}
+
+fn robots(groups: &[Box<dyn Group>]) -> Vec<Embodiment> {
+    groups
+        .iter()
+        .flat_map(|g| (0..g.num_envs()).map(|i| g.robot(i)))
+        .collect()
 }
 
 impl Dagger {
-    /// A fresh run: envs of the expert's own simulation configuration (`sim`, with the
-    /// distillation's env count), a randomly initialised Nav-ACT seeded by `train.seed`.
-    pub fn new(cfg: &DistillConfig, mut sim: WheelConfig, expert: Expert, mode: Mode) -> Self {
-        sim.env.num_envs = cfg.dagger.num_envs;
-        let env = VecEnv::training_with_cameras(&sim, cfg.camera.draw());
-        let n = env.num_envs();
+    /// A fresh run over `groups` (control steps of `control_dt`), with a randomly initialised
+    /// Nav-ACT seeded by `train.seed`.
+    pub fn new(
+        cfg: &DistillConfig,
+        groups: Vec<Box<dyn Group>>,
+        control_dt: f32,
+        mode: Mode,
+    ) -> Self {
+        let n = groups.iter().map(|g| g.num_envs()).sum();
         let layout = UnifiedLayout::new(cfg.nav_act.history);
         let dev = train_device();
         dev.seed(cfg.train.seed);
@@ -119,8 +122,7 @@ impl Dagger {
         };
         let mut student = NavActPolicy::new(learner.inference_model(), meta, "xnav".into());
         student.mode = InferenceMode::First;
-        let robots: Vec<Embodiment> = (0..n).map(|i| embodiment(env.body(i))).collect();
-        student.reset(&robots, sim.env.control_dt);
+        student.reset(&robots(&groups), control_dt);
         let window = cfg.nav_act.obs_frames * layout.len;
         let rng = ChaCha8Rng::seed_from_u64(cfg.train.seed);
         Dagger {
@@ -130,17 +132,20 @@ impl Dagger {
                 cfg.nav_act.chunk * UNIFIED_ACTION,
             ),
             labels: ChunkLabels::new(n, cfg.nav_act.chunk),
-            last_share: vec![[0.0; 2]; n],
             rng,
             cfg: cfg.clone(),
             mode,
-            env,
-            expert,
+            groups,
             student,
             learner,
             iteration: 0,
             env_steps: 0,
         }
+    }
+
+    /// Envs over all groups.
+    pub fn num_envs(&self) -> usize {
+        self.groups.iter().map(|g| g.num_envs()).sum()
     }
 
     /// Collects `dagger.steps_per_iteration` steps of every env, then takes the gradient steps.
@@ -178,12 +183,10 @@ impl Dagger {
             let t0 = Instant::now();
             for _ in 0..self.cfg.dagger.steps_per_iteration {
                 let (e, c) = Collect {
-                    env: &mut self.env,
-                    expert: &mut self.expert,
+                    groups: &mut self.groups,
                     student: &mut self.student,
                     labels: &mut self.labels,
                     data: &mut self.data,
-                    last_share: &mut self.last_share,
                     rng: &mut self.rng,
                     cfg: &self.cfg,
                     mode: self.mode,
@@ -191,18 +194,20 @@ impl Dagger {
                 .step(beta);
                 error += e;
                 compared += c;
-                for info in self.env.infos() {
-                    level += info.level as f32;
-                    if info.outcome != Outcome::Running {
-                        stats.episodes += 1;
-                        successes += info.success as usize;
+                for g in &self.groups {
+                    for i in 0..g.num_envs() {
+                        level += g.level(i) as f32;
+                        if let Some(success) = g.ended(i) {
+                            stats.episodes += 1;
+                            successes += success as usize;
+                        }
                     }
                 }
             }
             stats.env_s = t0.elapsed().as_secs_f64();
             steps.join().expect("the learner's thread does not panic")
         });
-        let steps = self.cfg.dagger.steps_per_iteration * self.env.num_envs();
+        let steps = self.cfg.dagger.steps_per_iteration * self.num_envs();
         self.env_steps += steps as u64;
         stats.action_error = error / compared.max(1) as f32;
         stats.success = successes as f32 / stats.episodes.max(1) as f32;
@@ -233,8 +238,10 @@ impl Dagger {
             iteration: self.iteration,
             env_steps: self.env_steps,
             wall_s,
-            levels: (0..self.env.num_envs())
-                .map(|i| self.env.subfield(i).level)
+            levels: self
+                .groups
+                .iter()
+                .flat_map(|g| (0..g.num_envs()).map(|i| g.level(i)))
                 .collect(),
         }
     }
@@ -244,13 +251,17 @@ impl Dagger {
     pub fn restore(&mut self, state: &DistillState) {
         self.iteration = state.iteration;
         self.env_steps = state.env_steps;
-        for (i, &level) in state.levels.iter().enumerate().take(self.env.num_envs()) {
-            self.env.place_on_level(i, level);
-            let robot = embodiment(self.env.body(i));
-            self.student.restart(i, &robot);
-            self.last_share[i] = [0.0; 2];
+        let mut levels = state.levels.iter();
+        let starts = firsts(&self.groups);
+        for (g, first) in self.groups.iter_mut().zip(starts) {
+            for i in 0..g.num_envs() {
+                if let Some(&level) = levels.next() {
+                    g.place_on_level(i, level);
+                    self.student.restart(first + i, &g.robot(i));
+                }
+            }
         }
-        self.labels = ChunkLabels::new(self.env.num_envs(), self.cfg.nav_act.chunk);
+        self.labels = ChunkLabels::new(self.num_envs(), self.cfg.nav_act.chunk);
         self.rng = ChaCha8Rng::seed_from_u64(self.cfg.train.seed);
         self.rng.set_stream(state.iteration as u64);
     }
@@ -258,25 +269,25 @@ impl Dagger {
 
 /// What one collection step touches, borrowed from `Dagger` apart from its learner.
 struct Collect<'a> {
-    env: &'a mut VecEnv,
-    expert: &'a mut Expert,
+    groups: &'a mut [Box<dyn Group>],
     student: &'a mut NavActPolicy,
     labels: &'a mut ChunkLabels,
     data: &'a mut Aggregate,
-    last_share: &'a mut [[f32; 2]],
     rng: &'a mut ChaCha8Rng,
     cfg: &'a DistillConfig,
     mode: Mode,
 }
 
 impl Collect<'_> {
-    /// One control step of every env; returns the summed student-expert command error (shares
+    /// One control step of every env; returns the summed student-expert action error (shares
     /// of the limits) and how many steps it covers.
-    fn step(mut self, beta: f32) -> (f32, usize) {
-        let n = self.env.num_envs();
-        let layout = self.env.layout().clone();
+    fn step(self, beta: f32) -> (f32, usize) {
+        let starts = firsts(self.groups);
+        for (g, &first) in self.groups.iter().zip(&starts) {
+            g.observe(self.student, first);
+        }
+        let n: usize = self.groups.iter().map(|g| g.num_envs()).sum();
         let all: Vec<usize> = (0..n).collect();
-        self.student.observe(&layout, self.env.obs(), &all);
         let d = self.student.meta.layout.len;
         let newest: Vec<f32> = all
             .iter()
@@ -286,61 +297,49 @@ impl Collect<'_> {
             })
             .collect();
         self.student.meta.normalizer.update(&newest);
-
-        let env = &self.env;
-        let last = &self.last_share;
-        let shares = self
-            .expert
-            .shares(&layout, env.obs(), &all, |i| (last[i], env.body(i)));
         let chunks = match self.mode {
             Mode::Dagger => self.student.predict(&all),
             Mode::OfflineBc => Vec::new(),
         };
         let per = self.cfg.nav_act.chunk * UNIFIED_ACTION;
-        let mut commands = vec![0.0; 2 * n];
         let (mut error, mut compared) = (0.0, 0);
-        for i in 0..n {
-            let b = self.env.body(i);
-            let limits = (b.max_lin_vel, b.max_ang_vel);
-            let (ev, ew) = command(shares[i], limits, &self.expert.meta.config.policy);
-            let label = unified_wheeled(ev, ew);
-            let done = self
-                .labels
-                .push(i, self.student.window(i), &label, &WHEELED_PART);
-            self.store(&done);
-            let mut exec = (ev, ew);
-            if self.mode == Mode::Dagger {
-                let a = self
-                    .student
-                    .decide(i, Some(&chunks[i * per..(i + 1) * per]));
-                let (sv, sw) = self.student.command(i, &a);
-                error += 0.5 * ((sv - ev).abs() / limits.0 + (sw - ew).abs() / limits.1);
-                compared += 1;
-                if self.rng.random::<f32>() >= beta {
-                    exec = (sv, sw);
+        for (g, &first) in self.groups.iter_mut().zip(&starts) {
+            let labels = g.labels();
+            let mut executed: Vec<Unified> = Vec::with_capacity(labels.len());
+            for (i, label) in labels.iter().enumerate() {
+                let k = first + i;
+                let done = self.labels.push(k, self.student.window(k), label, g.part());
+                store(self.data, &done);
+                let mut exec = *label;
+                if self.mode == Mode::Dagger {
+                    let a = self
+                        .student
+                        .decide(k, Some(&chunks[k * per..(k + 1) * per]));
+                    let own = g.student_action(self.student, first, i, &a);
+                    error += g.error(i, &own, label);
+                    compared += 1;
+                    if self.rng.random::<f32>() >= beta {
+                        exec = own;
+                    }
                 }
+                self.student.executed(k, &exec);
+                executed.push(exec);
             }
-            self.student.executed(i, &unified_wheeled(exec.0, exec.1));
-            self.last_share[i] = action_of(exec, limits, &self.expert.meta.config.policy);
-            commands[2 * i] = exec.0;
-            commands[2 * i + 1] = exec.1;
-        }
-        self.env.step(&commands);
-        for i in 0..n {
-            if self.env.infos()[i].outcome != Outcome::Running {
-                let done = self.labels.end_episode(i);
-                self.store(&done);
-                let robot = embodiment(self.env.body(i));
-                self.student.restart(i, &robot);
-                self.last_share[i] = [0.0; 2];
+            g.step(&executed);
+            for i in 0..g.num_envs() {
+                if g.ended(i).is_some() {
+                    let done = self.labels.end_episode(first + i);
+                    store(self.data, &done);
+                    self.student.restart(first + i, &g.robot(i));
+                }
             }
         }
         (error, compared)
     }
+}
 
-    fn store(&mut self, samples: &[Sample]) {
-        for s in samples {
-            self.data.push(s);
-        }
+fn store(data: &mut Aggregate, samples: &[Sample]) {
+    for s in samples {
+        data.push(s);
     }
 }

@@ -5,12 +5,15 @@
 //! starts empty and fills again from the resumed student's own driving.
 
 use super::dagger::{Dagger, DistillState, DistillStats, Mode};
-use crate::config::DistillConfig;
+use super::group::Group;
+use super::legs::LegGroup;
+use super::wheeled::WheeledGroup;
+use crate::config::{DistillConfig, SizeClass};
 use crate::error::{Error, Result};
 use crate::nn::{train_device, NavAct};
 use crate::policy::expert::SHIPPED;
 use crate::policy::nav_act::NavActMeta;
-use crate::policy::Expert;
+use crate::policy::{Expert, LocoPolicy, SHIPPED_EXPERT};
 use crate::run::checkpoint::{load_json, load_state, save_json, save_state, save_weights};
 use crate::run::{
     resumable, resume_path, run_job, Job, JobEnd, JobSpec, Panel, LEVEL_PANEL, SUCCESS_PANEL,
@@ -59,13 +62,55 @@ pub struct DistillOptions {
 
 pub type DistillSummary = JobEnd<DistillStats>;
 
-/// The expert named in the configuration: the shipped one, or a checkpoint.
+/// The wheeled expert named in the configuration: the shipped one, or a checkpoint.
 pub fn load_expert(name: &str) -> Result<Expert> {
     if name == SHIPPED {
         Expert::shipped()
     } else {
         Expert::load(Path::new(name))
     }
+}
+
+/// The quadruped navigation expert of `class` that the configuration's `key` names: the
+/// shipped one (`quad-expert`), or a checkpoint, which must navigate and be of that class.
+fn load_leg_expert(class: SizeClass, key: &str, name: &str) -> Result<LocoPolicy> {
+    let expert = if name == SHIPPED_EXPERT {
+        LocoPolicy::shipped_expert(class)?
+    } else {
+        LocoPolicy::load(Path::new(name))?
+    };
+    if !expert.navigates() || expert.class() != class {
+        return Err(Error::config(
+            name,
+            format!("{key}: not a navigation expert of {class:?} quadrupeds (configs/quad_*.toml trains them)"),
+        ));
+    }
+    Ok(expert)
+}
+
+/// The envs of every body kind `cfg` names, each with its expert, and their one control step.
+fn groups(cfg: &DistillConfig) -> Result<(Vec<Box<dyn Group>>, f32)> {
+    let mut groups: Vec<Box<dyn Group>> = Vec::new();
+    let mut steps: Vec<(String, f32)> = Vec::new();
+    if !cfg.experts.wheeled.is_empty() {
+        let expert = load_expert(&cfg.experts.wheeled)?;
+        let sim = expert.meta.config.clone();
+        steps.push((cfg.experts.wheeled.clone(), sim.env.control_dt));
+        groups.push(Box::new(WheeledGroup::new(cfg, sim, expert)));
+    }
+    for (class, key, name) in cfg.experts.quadrupeds() {
+        let expert = load_leg_expert(class, key, name)?;
+        steps.push((name.to_string(), expert.meta.config.sim.env.control_dt));
+        groups.push(Box::new(LegGroup::new(expert, cfg.dagger.quadruped_envs)?));
+    }
+    let (first, dt) = steps[0].clone();
+    if let Some((name, other)) = steps.iter().find(|(_, d)| *d != dt) {
+        return Err(Error::config(
+            name,
+            format!("its control step is {other} s, {first}'s {dt} s; Nav-ACT runs at one rate"),
+        ));
+    }
+    Ok((groups, dt))
 }
 
 /// Writes the checkpoint `stem.*`: weights, metadata, the learner's state and the counters.
@@ -135,7 +180,7 @@ impl Job for Dagger {
     fn provenance(&self) -> serde_json::Value {
         serde_json::json!({
             "mode": self.mode,
-            "expert": self.cfg.experts.wheeled,
+            "experts": self.cfg.experts,
             "iterations": self.iteration,
             "env_steps": self.env_steps,
         })
@@ -173,9 +218,8 @@ fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
 
 /// Distils the experts of `cfg` into Nav-ACT, into `opts.out`.
 pub fn distill(cfg: &DistillConfig, opts: &DistillOptions) -> Result<DistillSummary> {
-    let expert = load_expert(&cfg.experts.wheeled)?;
-    let sim = expert.meta.config.clone();
-    let mut dagger = Dagger::new(cfg, sim, expert, opts.mode);
+    let (groups, control_dt) = groups(cfg)?;
+    let mut dagger = Dagger::new(cfg, groups, control_dt, opts.mode);
     let resumed_wall_s = match &opts.resume {
         Some(ckpt) => Some(resume(&mut dagger, &resume_path(ckpt, &opts.out)?)?.wall_s),
         None => None,

@@ -243,14 +243,15 @@ impl QuadrupedEnv {
         Ok(env)
     }
 
-    /// Locomotion training envs: random bodies of the size class on the configured hard
-    /// terrains, the first episodes starting part-way through their time (as legged_gym
-    /// randomises `episode_length_buf`) so that the envs do not all reset together.
-    pub fn training(cfg: &LocoConfig) -> Result<Self> {
+    /// Training envs of the task `cfg`: random bodies of the size class on the configured
+    /// hard terrains, the first episodes starting part-way through their time (as legged_gym
+    /// randomises `episode_length_buf`) so that the envs do not all reset together; `rays`
+    /// turns the fast rays on (for a student, which sees them; an expert does not).
+    pub fn training(cfg: &LocoConfig, rays: bool) -> Result<Self> {
         let sim = &cfg.sim;
         let grid = Arc::new(HardGrid::generate(&sim.terrain, &sim.hard_terrain));
         let bodies = Bodies::Sampled(Box::new(sim.ranges().clone()), sim.bodies.layouts.clone());
-        let mut env = Self::build(sim, grid, bodies, false, Some(cfg.clone()))?;
+        let mut env = Self::build(sim, grid, bodies, rays, Some(cfg.clone()))?;
         let ctx = &env.ctx;
         env.slots
             .par_iter_mut()
@@ -417,6 +418,11 @@ impl QuadrupedEnv {
     /// The subfield env `i` stands on.
     pub fn field(&self, i: usize) -> usize {
         self.slots[i].field
+    }
+
+    /// The curriculum level of the subfield env `i` stands on.
+    pub fn level(&self, i: usize) -> usize {
+        self.slots[i].level
     }
 
     /// Env `i`'s foot spheres' heights over the ground beneath them, m (FL, FR, RL, RR); a

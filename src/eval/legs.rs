@@ -63,7 +63,7 @@ pub fn planning_body(body: &QuadrupedBody, limits: (f32, f32)) -> WheeledBody {
 }
 
 /// The (v, ω) a locomotion policy was trained to follow at most.
-fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
+pub fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
     let c = &loco.meta.config.command;
     (c.lin_vel_x[1], c.ang_vel_z[1])
 }

@@ -11,7 +11,10 @@ mod unified;
 
 pub use quadruped::{QuadLayout, COMMAND, QUAD_NAV};
 pub use spec::{ExpertSpec, RowLayout};
-pub use unified::{UnifiedLayout, UNIFIED_ACTION, UNIFIED_PROPRIO};
+pub use unified::{
+    UnifiedLayout, UnifiedSource, JOINT_TARGETS, QUADRUPED_PART, UNIFIED_ACTION, UNIFIED_PROPRIO,
+    WHEELED_PART,
+};
 
 use crate::embodiment::WheeledBody;
 use std::f32::consts::FRAC_PI_2;

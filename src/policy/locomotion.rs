@@ -14,6 +14,10 @@ use crate::run::checkpoint::load_meta;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// The name that means the shipped quadruped navigation expert of a body's size class
+/// (`--policy quad-expert`, and the distillation's `experts.quadruped_*`).
+pub const SHIPPED_EXPERT: &str = "quad-expert";
+
 pub struct LocoPolicy {
     model: ActorCritic,
     pub meta: ExpertMeta<LocoConfig>,

@@ -8,7 +8,7 @@ use super::{Embodiment, Policy};
 use crate::config::{DistillConfig, InferenceMode};
 use crate::error::Result;
 use crate::nn::{device, values, NavAct, Normalizer};
-use crate::obs::{SensorLayout, UnifiedLayout, UNIFIED_ACTION};
+use crate::obs::{SensorLayout, UnifiedLayout, UnifiedSource, UNIFIED_ACTION};
 use crate::run::checkpoint::{check_meta, load_meta, load_weights, parse_meta};
 use burn::tensor::{Tensor, TensorData};
 use serde::{Deserialize, Serialize};
@@ -157,14 +157,23 @@ impl NavActPolicy {
 
     /// Appends the unified observation of each env in `envs` (their rows of `obs`) to its
     /// memory; the first observation of an episode fills the whole memory.
-    pub fn observe(&mut self, layout: &SensorLayout, obs: &[f32], envs: &[usize]) {
+    /// `obs` is a batch of rows of any body kind (`source`); env `i`'s row is row `i − first`,
+    /// so that the envs of each kind fill their own range of the memories.
+    pub fn observe<S: UnifiedSource>(
+        &mut self,
+        source: &S,
+        obs: &[f32],
+        (first, envs): (usize, &[usize]),
+    ) {
         let l = &self.meta.layout;
         let d = l.len;
+        let len = source.row_len();
         self.scratch.resize(d, 0.0);
         for &i in envs {
             let s = &mut self.envs[i];
-            let row = &obs[i * layout.len..(i + 1) * layout.len];
-            l.fill_wheeled(layout, row, s.size, &s.history, &mut self.scratch);
+            let k = i - first;
+            let row = &obs[k * len..(k + 1) * len];
+            l.fill(source, row, s.size, &s.history, &mut self.scratch);
             if s.started {
                 s.window.copy_within(d.., 0);
                 let last = s.window.len() - d;
@@ -269,7 +278,7 @@ impl Policy for NavActPolicy {
 
     fn act(&mut self, layout: &SensorLayout, obs: &[f32], live: &[bool], actions: &mut [f32]) {
         let live_rows: Vec<usize> = (0..live.len()).filter(|&i| live[i]).collect();
-        self.observe(layout, obs, &live_rows);
+        self.observe(layout, obs, (0, &live_rows));
         let need: Vec<usize> = live_rows
             .iter()
             .copied()

@@ -32,7 +32,7 @@ impl TrainTask for LocoConfig {
     type Env = QuadrupedEnv;
 
     fn training_env(&self) -> Result<QuadrupedEnv> {
-        QuadrupedEnv::training(self)
+        QuadrupedEnv::training(self, false)
     }
 
     fn ppo(&self) -> &PpoConfig {
