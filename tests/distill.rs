@@ -121,7 +121,7 @@ fn a_run_writes_its_folder_resumes_and_its_checkpoint_drives() {
 }
 
 /// Multi-expert DAgger over wheels and the small quadrupeds: the student drives both kinds,
-/// the run resumes with every env back on its level, and the student learns from the labels.
+/// and a resumed run keeps every env of both (a run resumed with other env counts is refused).
 #[test]
 fn a_run_with_quadrupeds_distils_both_kinds_and_resumes() {
     let dir = scratch("legs");
@@ -149,11 +149,50 @@ fn a_run_with_quadrupeds_distils_both_kinds_and_resumes() {
     let (code, out, err) = distill(&cfg, &run, "3", &["--resume", &ckpt.to_string_lossy()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("done after 3 iterations"), "{out}");
+    let state = std::fs::read_to_string(run.join("checkpoints/latest.train.json")).unwrap();
+    let state: serde_json::Value = serde_json::from_str(&state).unwrap();
+    assert_eq!(state["iteration"], 3);
+    assert_eq!(state["levels"].as_array().unwrap().len(), 6 + 3);
+
+    let fewer = tiny_config(
+        &dir,
+        &[
+            ("quadruped_small", "\"quad-expert\""),
+            ("quadruped_envs", "2"),
+        ],
+    );
+    let (code, _, err) = distill(&fewer, &run, "4", &["--resume", &ckpt.to_string_lossy()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("it saved 9 envs, this configuration drives 8"),
+        "{err}"
+    );
+}
+
+/// Quadrupeds alone (`wheeled = ""`): their labels fill the dataset and the chunk loss.
+#[test]
+fn a_run_of_quadrupeds_alone_learns_from_their_expert() {
+    let dir = scratch("legs_alone");
+    let cfg = tiny_config(
+        &dir,
+        &[
+            ("quadruped_small", "\"quad-expert\""),
+            ("quadruped_envs", "4"),
+        ],
+    );
+    let text = std::fs::read_to_string(&cfg).unwrap();
+    let text = text.replacen("wheeled = \"wheel-expert\"", "wheeled = \"\"", 1);
+    std::fs::write(&cfg, text).unwrap();
+    let run = dir.join("run");
+    let (code, out, err) = distill(&cfg, &run, "2", &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("done after 2 iterations"), "{out}");
     let rows = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
-    // Iteration 2 trained on iteration 1's chunks (a resumed run's dataset starts empty).
-    let second = rows.lines().nth(2).unwrap();
-    let loss: f32 = second.split(',').nth(3).unwrap().parse().unwrap();
-    assert!(loss.is_finite() && loss > 0.0, "{second}");
+    let second: Vec<&str> = rows.lines().nth(2).unwrap().split(',').collect();
+    let (loss, samples): (f32, usize) = (second[3].parse().unwrap(), second[8].parse().unwrap());
+    // 4 envs x 2 iterations of 8 steps, less the chunks of 6 still open at the end.
+    assert!(samples >= 4 * (16 - 6), "{samples}");
+    assert!(loss.is_finite() && loss > 0.0, "{loss}");
 }
 
 #[test]

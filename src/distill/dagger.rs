@@ -41,7 +41,8 @@ pub struct DistillStats {
     pub learning_rate: f64,
     /// Mean chunk loss of the iteration's gradient steps.
     pub loss: f32,
-    /// Mean |student − expert| command over the iteration's steps, as a share of the limits.
+    /// Mean |student − expert| action over the iteration's steps, as a share of the limits:
+    /// (v, ω) over the body's limits; joint offsets over the expert's clip × action scale.
     pub action_error: f32,
     /// Episodes that ended in this iteration, and their share that ended at the goal.
     pub episodes: usize,
@@ -196,7 +197,7 @@ impl Dagger {
                 compared += c;
                 for g in &self.groups {
                     for i in 0..g.num_envs() {
-                        level += g.level(i) as f32;
+                        level += g.step_level(i) as f32;
                         if let Some(success) = g.ended(i) {
                             stats.episodes += 1;
                             successes += success as usize;

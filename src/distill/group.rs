@@ -28,16 +28,18 @@ pub trait Group: Send {
         i: usize,
         a: &Unified,
     ) -> Unified;
-    /// How far the student's executed action is from the expert's, as a share of env `i`'s
-    /// limits (mean over the body's dims).
+    /// How far the student's own action (`student_action`) is from the expert's, as a share
+    /// of env `i`'s limits, mean over the body's dims.
     fn error(&self, i: usize, student: &Unified, expert: &Unified) -> f32;
     /// One control step of every env with the actions executed.
     fn step(&mut self, executed: &[Unified]);
     /// Whether env `i`'s episode ended in the last step (it has begun its next), and if so
     /// whether at the goal.
     fn ended(&self, i: usize) -> Option<bool>;
-    /// The curriculum level env `i` stands on.
+    /// The curriculum level env `i` stands on now (its next episode's, where one just ended).
     fn level(&self, i: usize) -> usize;
+    /// The level of the subfield env `i`'s last step was taken on.
+    fn step_level(&self, i: usize) -> usize;
     /// Moves env `i` to `level` with a fresh body and episode (resuming a run).
     fn place_on_level(&mut self, i: usize, level: usize);
 }

@@ -10,9 +10,9 @@
 use super::group::{Group, Unified};
 use crate::embodiment::JOINTS;
 use crate::env::{QuadrupedEnv, TrainEnv};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::eval::legs::{command_limits, planning_body};
-use crate::obs::{ExpertSpec, JOINT_TARGETS, QUADRUPED_PART};
+use crate::obs::{ExpertSpec, JOINT_TARGETS, QUADRUPED_PART, UNIFIED_ACTION};
 use crate::policy::{Embodiment, LocoPolicy, NavActPolicy};
 
 pub struct LegGroup {
@@ -25,11 +25,18 @@ pub struct LegGroup {
 }
 
 impl LegGroup {
-    /// `num_envs` envs of the navigation expert's own training configuration, with rays.
-    pub fn new(expert: LocoPolicy, num_envs: usize) -> Result<Self> {
+    /// `num_envs` envs of the navigation expert's own training configuration, with rays;
+    /// `name` (the expert's file) is what an error names.
+    pub fn new(expert: LocoPolicy, num_envs: usize, name: &str) -> Result<Self> {
         let mut cfg = expert.meta.config.clone();
         cfg.sim.env.num_envs = num_envs;
         let env = QuadrupedEnv::training(&cfg, true)?;
+        if !expert.reads(env.layout()) {
+            return Err(Error::config(
+                name,
+                "its observation layout is not the one its own configuration builds",
+            ));
+        }
         Ok(LegGroup {
             scale: cfg.action_scale(),
             clip: cfg.command.action_clip,
@@ -45,10 +52,13 @@ impl Group for LegGroup {
         self.env.num_envs()
     }
 
+    /// The body as the legged evaluation shows it to a (v, ω) policy: its footprint and the
+    /// expert's command limits, the rays from its camera.
     fn robot(&self, i: usize) -> Embodiment {
+        let body = self.env.sim(i).body();
         Embodiment {
-            body: planning_body(self.env.sim(i).body(), command_limits(&self.expert)),
-            ray_origin: (0.0, 0.0),
+            body: planning_body(body, command_limits(&self.expert)),
+            ray_origin: (body.camera.x, body.camera.y),
         }
     }
 
@@ -67,7 +77,7 @@ impl Group for LegGroup {
         self.raw
             .chunks_exact(JOINTS)
             .map(|raw| {
-                let mut a = [0.0; JOINT_TARGETS.end];
+                let mut a = [0.0; UNIFIED_ACTION];
                 for (q, r) in a[JOINT_TARGETS].iter_mut().zip(raw) {
                     *q = r * self.scale;
                 }
@@ -78,7 +88,7 @@ impl Group for LegGroup {
 
     fn student_action(&self, _: &NavActPolicy, _: usize, _: usize, a: &Unified) -> Unified {
         let limit = self.clip * self.scale;
-        let mut out = [0.0; JOINT_TARGETS.end];
+        let mut out = [0.0; UNIFIED_ACTION];
         for (o, q) in out[JOINT_TARGETS].iter_mut().zip(&a[JOINT_TARGETS]) {
             *o = q.clamp(-limit, limit);
         }
@@ -112,6 +122,10 @@ impl Group for LegGroup {
         self.env.level(i)
     }
 
+    fn step_level(&self, i: usize) -> usize {
+        self.env.infos()[i].level
+    }
+
     fn place_on_level(&mut self, i: usize, level: usize) {
         self.env.place_on_level(i, level);
     }
@@ -121,16 +135,26 @@ impl Group for LegGroup {
 mod tests {
     use super::*;
     use crate::config::SizeClass;
+    use crate::obs::{RAY_MAX, RAY_MIN};
+    use crate::policy::Policy;
+
+    fn group(n: usize) -> LegGroup {
+        let expert = LocoPolicy::shipped_expert(SizeClass::Small).unwrap();
+        LegGroup::new(expert, n, "quad-expert").unwrap()
+    }
 
     #[test]
-    fn joint_targets_go_through_the_action_scale_both_ways() {
-        let expert = LocoPolicy::shipped_expert(SizeClass::Small).unwrap();
-        let mut g = LegGroup::new(expert, 2).unwrap();
+    fn joint_targets_go_through_the_bodies_action_scale_both_ways() {
+        let mut g = group(3);
+        for i in 0..3 {
+            assert_eq!(g.scale, g.env.sim(i).body().action_scale);
+        }
         let labels = g.labels();
-        assert_eq!(labels.len(), 2);
+        assert_eq!(labels.len(), 3);
         for (a, raw) in labels.iter().zip(g.raw.chunks_exact(JOINTS)) {
             assert_eq!(&a[..JOINT_TARGETS.start], &[0.0, 0.0]);
             for (q, r) in a[JOINT_TARGETS].iter().zip(raw) {
+                assert!(r.abs() <= g.clip);
                 assert!((q - r * g.scale).abs() < 1e-6);
             }
         }
@@ -138,6 +162,9 @@ mod tests {
         g.step(&labels);
         let l = g.env.layout().clone();
         for (i, a) in labels.iter().enumerate() {
+            if g.env.infos()[i].reset {
+                continue;
+            }
             let row = &g.env.obs()[i * l.len..(i + 1) * l.len];
             for (taken, q) in row[l.action.clone()].iter().zip(&a[JOINT_TARGETS]) {
                 assert!((taken - q / g.scale).abs() < 1e-5, "{taken} vs {q}");
@@ -146,16 +173,41 @@ mod tests {
     }
 
     #[test]
+    fn the_student_reads_the_envs_goal_speed_and_rays() {
+        let g = group(4);
+        let nav = &g.expert.meta.config.navigation.as_ref().unwrap().task;
+        let mut student = NavActPolicy::shipped().unwrap();
+        let robots: Vec<Embodiment> = (0..4).map(|i| g.robot(i)).collect();
+        student.reset(&robots, 0.02);
+        g.observe(&mut student, 0);
+        let u = student.meta.layout.clone();
+        for i in 0..4 {
+            let w = student.window(i);
+            let token = &w[w.len() - u.len..];
+            let v_ref = token[u.v_ref];
+            assert!(
+                (nav.ref_speed[0]..=nav.ref_speed[1]).contains(&v_ref),
+                "{v_ref}"
+            );
+            let goal = token[u.goal.start].hypot(token[u.goal.start + 1]);
+            assert!(goal > 0.0 && goal <= nav.goal_distance[1] + 1.0, "{goal}");
+            assert!(token[u.rays.clone()]
+                .iter()
+                .all(|r| (RAY_MIN..=RAY_MAX).contains(r)));
+            assert!(token[u.proprio.clone()].iter().any(|x| *x != 0.0));
+        }
+    }
+
+    #[test]
     fn the_student_is_held_to_the_experts_range_and_its_error_is_a_share() {
-        let expert = LocoPolicy::shipped_expert(SizeClass::Small).unwrap();
-        let g = LegGroup::new(expert, 1).unwrap();
-        let student = crate::policy::NavActPolicy::shipped().unwrap();
-        let wild = [5.0; crate::obs::UNIFIED_ACTION];
+        let g = group(1);
+        let student = NavActPolicy::shipped().unwrap();
+        let wild = [5.0; UNIFIED_ACTION];
         let held = g.student_action(&student, 0, 0, &wild);
         let limit = g.clip * g.scale;
         assert_eq!(&held[..JOINT_TARGETS.start], &[0.0, 0.0]);
         assert!(held[JOINT_TARGETS].iter().all(|&q| q == limit));
-        let zero = [0.0; crate::obs::UNIFIED_ACTION];
+        let zero = [0.0; UNIFIED_ACTION];
         assert!((g.error(0, &held, &zero) - 1.0).abs() < 1e-6);
         assert_eq!(g.error(0, &held, &held), 0.0);
     }

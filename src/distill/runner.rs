@@ -101,7 +101,11 @@ fn groups(cfg: &DistillConfig) -> Result<(Vec<Box<dyn Group>>, f32)> {
     for (class, key, name) in cfg.experts.quadrupeds() {
         let expert = load_leg_expert(class, key, name)?;
         steps.push((name.to_string(), expert.meta.config.sim.env.control_dt));
-        groups.push(Box::new(LegGroup::new(expert, cfg.dagger.quadruped_envs)?));
+        groups.push(Box::new(LegGroup::new(
+            expert,
+            cfg.dagger.quadruped_envs,
+            name,
+        )?));
     }
     let (first, dt) = steps[0].clone();
     if let Some((name, other)) = steps.iter().find(|(_, d)| *d != dt) {
@@ -200,6 +204,16 @@ fn resume(dagger: &mut Dagger, weights: &Path) -> Result<DistillState> {
         ));
     }
     let state: DistillState = load_json(&state_path)?;
+    if state.levels.len() != dagger.num_envs() {
+        return Err(Error::config(
+            &state_path,
+            format!(
+                "it saved {} envs, this configuration drives {} (dagger.num_envs, dagger.quadruped_envs and [experts] must be the run's own)",
+                state.levels.len(),
+                dagger.num_envs()
+            ),
+        ));
+    }
     let model = NavAct::new(meta.layout.len, &meta.config.nav_act, &train_device());
     // The learner's own AdamW (with its weight decay) takes the saved moments; a plain Adam
     // holds its place meanwhile.

@@ -116,6 +116,10 @@ impl Group for WheeledGroup {
         self.env.subfield(i).level
     }
 
+    fn step_level(&self, i: usize) -> usize {
+        self.env.infos()[i].level
+    }
+
     fn place_on_level(&mut self, i: usize, level: usize) {
         self.env.place_on_level(i, level);
         self.last_share[i] = [0.0; 2];

@@ -211,6 +211,7 @@ mod tests {
 
     #[test]
     fn each_kind_reads_its_own_action_dims() {
+        assert_eq!(&WHEELED_PART[..2], &[1.0, 1.0]);
         assert_eq!(WHEELED_PART.iter().sum::<f32>(), 2.0);
         assert_eq!(QUADRUPED_PART.iter().sum::<f32>(), 12.0);
         assert!(WHEELED_PART
