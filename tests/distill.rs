@@ -293,6 +293,7 @@ fn save_then_load_gives_identical_actions() {
         Embodiment {
             body: robot.body.clone(),
             ray_origin: (0.2, 0.0),
+            walked: false,
         };
         2
     ];

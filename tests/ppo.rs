@@ -118,6 +118,7 @@ fn a_saved_expert_loads_back_to_the_same_actions() {
         .map(|i| Embodiment {
             body: env.body(i).clone(),
             ray_origin: (0.0, 0.0),
+            walked: false,
         })
         .collect();
     let live = vec![true; n];

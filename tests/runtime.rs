@@ -27,6 +27,7 @@ fn jackal() -> Embodiment {
     Embodiment {
         body: r.body.clone(),
         ray_origin: (r.config.camera.x, r.config.camera.y),
+        walked: false,
     }
 }
 

@@ -100,6 +100,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let embodiment = Embodiment {
         body: robot.body.clone(),
         ray_origin: (c.x, c.y),
+        walked: false,
     };
     eprintln!(
         "xnav run: {} on {} at {} (protocol v{}), a stop after {} ms without a frame",

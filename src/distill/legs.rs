@@ -11,7 +11,7 @@ use super::group::{Group, Unified};
 use crate::embodiment::JOINTS;
 use crate::env::{QuadrupedEnv, TrainEnv};
 use crate::error::{Error, Result};
-use crate::eval::legs::{command_limits, planning_body};
+use crate::eval::legs::{command_limits, walked_embodiment};
 use crate::obs::{ExpertSpec, JOINT_TARGETS, QUADRUPED_PART, UNIFIED_ACTION};
 use crate::policy::{Embodiment, LocoPolicy, NavActPolicy};
 
@@ -55,11 +55,7 @@ impl Group for LegGroup {
     /// The body as the legged evaluation shows it to a (v, ω) policy: its footprint and the
     /// expert's command limits, the rays from its camera.
     fn robot(&self, i: usize) -> Embodiment {
-        let body = self.env.sim(i).body();
-        Embodiment {
-            body: planning_body(body, command_limits(&self.expert)),
-            ray_origin: (body.camera.x, body.camera.y),
-        }
+        walked_embodiment(self.env.sim(i).body(), command_limits(&self.expert))
     }
 
     fn part(&self) -> &'static Unified {

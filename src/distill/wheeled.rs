@@ -46,6 +46,7 @@ impl Group for WheeledGroup {
         Embodiment {
             body: self.env.body(i).clone(),
             ray_origin: (0.0, 0.0),
+            walked: false,
         }
     }
 

@@ -62,6 +62,16 @@ pub fn planning_body(body: &QuadrupedBody, limits: (f32, f32)) -> WheeledBody {
     )
 }
 
+/// What a (v, ω) policy knows of a quadruped that `limits` bound: its planning footprint, rays
+/// from its camera, and that a gait walks its commands.
+pub fn walked_embodiment(body: &QuadrupedBody, limits: (f32, f32)) -> Embodiment {
+    Embodiment {
+        body: planning_body(body, limits),
+        ray_origin: (body.camera.x, body.camera.y),
+        walked: true,
+    }
+}
+
 /// The (v, ω) a locomotion policy was trained to follow at most.
 pub fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
     let c = &loco.meta.config.command;
@@ -407,10 +417,7 @@ pub fn evaluate_legs(
         let robots_seen: Vec<Embodiment> = drawn
             .starts
             .iter()
-            .map(|s| Embodiment {
-                body: planning_body(&s.body, limits),
-                ray_origin: (s.body.camera.x, s.body.camera.y),
-            })
+            .map(|s| walked_embodiment(&s.body, limits))
             .collect();
         let navigation = experts.then(|| walker.meta.config.clone());
         let rays = policy.reads_rays();

@@ -115,6 +115,7 @@ pub fn run(
         .map(|i| Embodiment {
             body: trials[i].body.clone(),
             ray_origin: (trials[i].camera.mount.x, trials[i].camera.mount.y),
+            walked: false,
         })
         .collect();
     let setups: Vec<TrialSetup> = trials

@@ -5,7 +5,12 @@
 //! obstacle), and takes the best of α·heading + β·clearance + γ·velocity + δ·progress.
 //!
 //! It sees only the unified rays, the goal in the base frame and its measured (v, ω), and keeps
-//! the rays in an obstacle map placed by its own odometry. As in move_base, a global planner
+//! the rays in an obstacle map placed by its own odometry. The window is centred on the
+//! measured (v, ω), as Fox et al. have it, except on a walked body (`Embodiment::walked`), whose
+//! gait tracks the commands: there it is centred on the (v, ω) last commanded, since a walking
+//! base's measured speed swings with each step and drops at every riser it climbs while the
+//! gait pushes on, and a window around it closed to a standstill at the first step of a stair
+//! (README, "The modular baseline's window"). As in move_base, a global planner
 //! (A* on that map, obstacles inflated by the robot's radius, unseen cells free) routes around
 //! what has been seen, and the window's heading and progress terms aim at a look-ahead point on
 //! that route, so the planner does not stall in front of an obstacle between it and the goal.
@@ -125,7 +130,12 @@ impl State {
                 .unwrap_or_else(|| vec![goal]);
         }
         let carrot = self.carrot(cfg.lookahead_m, goal);
-        self.command = self.plan(cfg, (v, w), carrot, row[l.v_ref]);
+        let current = if self.robot.walked {
+            self.command
+        } else {
+            (v, w)
+        };
+        self.command = self.plan(cfg, current, carrot, row[l.v_ref]);
         self.command
     }
 
@@ -235,5 +245,47 @@ impl State {
             }
         }
         Some(((x, y, th), clearance))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::embodiment::{WheeledBody, WheeledShape};
+
+    /// The commands of 1 s of planning toward a goal 5 m ahead in open space, at v_ref 0.8,
+    /// while the base's measured (v, ω) stays zero (a gait stalled at a riser). In open space
+    /// the shipped weights cruise at about 0.42 m/s, where the 1.5 s arc ends at the route's
+    /// look-ahead point (0.6 m).
+    fn commands_while_stalled(walked: bool) -> Vec<f32> {
+        let body = WheeledBody::new(WheeledShape::Box, 15.0, 0.6, 0.4, 0.4, 1.0, 1.0, 1.0, 2.0);
+        let mut dwa = Dwa::new(DwaConfig::shipped());
+        let robot = Embodiment {
+            body,
+            ray_origin: (0.0, 0.0),
+            walked,
+        };
+        dwa.reset(&[robot], 0.02);
+        let l = SensorLayout::wheeled(0);
+        let mut row = vec![0.0; l.len];
+        row[l.goal.start] = 5.0;
+        row[l.v_ref] = 0.8;
+        row[l.rays.clone()].fill(RAY_MAX);
+        let mut a = [0.0; 2];
+        (0..50)
+            .map(|_| {
+                dwa.act(&l, &row, &[true], &mut a);
+                a[0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_walked_body_is_commanded_on_through_a_stall_and_a_driven_one_is_not() {
+        let walked = commands_while_stalled(true);
+        assert!(walked[49] >= 0.4, "walked: {walked:?}");
+        let driven = commands_while_stalled(false);
+        let top = driven.iter().cloned().fold(0.0, f32::max);
+        assert!(top <= 0.1 + 1e-6, "driven: {driven:?}");
     }
 }

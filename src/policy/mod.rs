@@ -21,12 +21,14 @@ use crate::obs::SensorLayout;
 use crate::sensors::CameraSpec;
 use crate::terrain::Raster;
 
-/// What a policy may know about each env's robot: its body (limits, footprint) and where its
-/// rays start in the base frame (the camera's horizontal position).
+/// What a policy may know about each env's robot: its body (limits, footprint), where its
+/// rays start in the base frame (the camera's horizontal position), and whether a learned gait
+/// walks its (v, ω) commands (a quadruped under a (v, ω) policy, `eval::legs`).
 #[derive(Clone, Debug)]
 pub struct Embodiment {
     pub body: WheeledBody,
     pub ray_origin: (f32, f32),
+    pub walked: bool,
 }
 
 /// The angle in [−π, π) equal to `a` (modulo 2π).
