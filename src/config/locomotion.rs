@@ -84,6 +84,10 @@ pub struct CommandConfig {
     pub resample_s: f32,
     /// A planar command slower than this is zero: the body stands.
     pub zero_below: f32,
+    /// The share of commands that are all zero, turning included: the body stands still (Isaac
+    /// Lab's `rel_standing_envs`). Absent in the files of the first locomotion runs: 0.
+    #[serde(default)]
+    pub standing_share: f32,
     /// The policy's actions are clipped to ± this before `default + scale × action`.
     pub action_clip: f32,
 }
@@ -149,6 +153,7 @@ impl Validate for LocoConfig {
         c.range("command.ang_vel_z", m.ang_vel_z, -5.0, 5.0);
         c.within("command.resample_s", m.resample_s, 0.1, 600.0);
         c.within("command.zero_below", m.zero_below, 0.0, 1.0);
+        c.within("command.standing_share", m.standing_share, 0.0, 1.0);
         c.within("command.action_clip", m.action_clip, 0.1, 100.0);
         let r = &self.reward;
         c.within("reward.tracking_sigma", r.tracking_sigma, 0.01, 10.0);

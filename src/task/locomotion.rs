@@ -186,7 +186,12 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
 }
 
 /// A command drawn uniformly from the ranges; a planar part slower than `zero_below` is zero.
+/// A `standing_share` of the commands are all zero (drawn only when the share is set, so that
+/// the files without it draw the streams they drew).
 pub fn sample_command(cfg: &CommandConfig, rng: &mut impl Rng) -> [f32; 3] {
+    if cfg.standing_share > 0.0 && rng.random::<f32>() < cfg.standing_share {
+        return [0.0; 3];
+    }
     let mut c = [
         uniform(rng, cfg.lin_vel_x),
         uniform(rng, cfg.lin_vel_y),
@@ -278,6 +283,33 @@ mod tests {
             dt: 0.02,
             ..LocoState::default()
         }
+    }
+
+    /// A `standing_share` of the commands stand still, turning included; the others keep
+    /// their ranges.
+    #[test]
+    fn a_share_of_the_commands_stands_still() {
+        use rand::SeedableRng;
+        let mut cfg = crate::config::parse::<LocoConfig>(
+            include_str!("../../configs/quad_loco_small.toml"),
+            std::path::Path::new("configs/quad_loco_small.toml"),
+        )
+        .unwrap()
+        .command;
+        cfg.standing_share = 0.3;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let draws: Vec<[f32; 3]> = (0..10_000)
+            .map(|_| sample_command(&cfg, &mut rng))
+            .collect();
+        let still = draws.iter().filter(|c| **c == [0.0; 3]).count() as f32 / 1e4;
+        assert!((still - 0.3).abs() < 0.02, "{still}");
+        let turning = draws
+            .iter()
+            .filter(|c| c[2] != 0.0)
+            .all(|c| c[2].abs() <= 1.0);
+        assert!(turning);
+        cfg.standing_share = 0.0;
+        assert!((0..1000).all(|_| sample_command(&cfg, &mut rng)[2] != 0.0));
     }
 
     /// A body that does what it is told earns both tracking kernels in full; one that walks
