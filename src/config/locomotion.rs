@@ -135,6 +135,12 @@ pub struct FeetClearanceConfig {
 pub struct LocoCurriculumConfig {
     pub promote: f32,
     pub demote: f32,
+    /// A standing height, m: a body standing `h` tall walks the terrain row
+    /// round(level × h / this) of its env's level (`task::locomotion::terrain_row`), so that
+    /// the bodies of a class meet steps in proportion to their legs. Absent: every body walks
+    /// its level's row, as the shipped policies were trained.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size_reference: Option<f32>,
 }
 
 impl LocoConfig {
@@ -185,6 +191,9 @@ impl Validate for LocoConfig {
         }
         c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
         c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);
+        if let Some(h) = self.curriculum.size_reference {
+            c.within("curriculum.size_reference", h, 0.05, 2.0);
+        }
         self.policy.check(c);
         self.ppo.check(c);
         self.train.check(c);

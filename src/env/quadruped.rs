@@ -1,7 +1,8 @@
 //! `QuadrupedEnv`: N quadruped environments stepped in parallel with rayon, each its own rapier
 //! world on a hard-terrain subfield, writing its observation into one row-major buffer.
 //!
-//! Per episode an env draws a body (or keeps its named one), a subfield at its level, the
+//! Per episode an env draws a body (or keeps its named one), a subfield at its level (the
+//! row scaled by the body's height where the curriculum has a `size_reference`), the
 //! domain randomisation (friction, added base mass, PD gain factor, action delay, push period)
 //! and a gait frequency. A blown-up world (non-finite state, runaway velocity, a base through
 //! the ground) ends only its own episode; the count is kept. A body falls when its base or a
@@ -24,7 +25,9 @@ use crate::obs::QuadLayout;
 use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
 use crate::task::curriculum;
-use crate::task::locomotion::{next_level, reward, sample_command, CommandedPose, LocoState};
+use crate::task::locomotion::{
+    next_level, reward, sample_command, terrain_row, CommandedPose, LocoState,
+};
 use crate::task::quad_nav::route_command;
 use crate::task::reward::{StepState, Terms};
 use crate::task::Fall;
@@ -500,7 +503,12 @@ impl Slot {
         let grid = &ctx.grid;
         let field = match fixed {
             Some(start) => start.field,
-            None => level * grid.cols + rng.random_range(0..grid.cols),
+            None => {
+                let row = ctx.task.as_ref().map_or(level, |t| {
+                    terrain_row(&t.curriculum, level, grid.rows, body.standing_height())
+                });
+                row * grid.cols + rng.random_range(0..grid.cols)
+            }
         };
         let d = &ctx.cfg.domain_rand;
         let dynamics = Dynamics {

@@ -259,6 +259,20 @@ pub fn next_level(
     }
 }
 
+/// The terrain row a body standing `standing` m tall walks at curriculum `level` of `rows`:
+/// the level itself, or with a `size_reference` h_ref the level scaled by standing / h_ref
+/// and clamped to the grid. The rows' risers, blocks and bumps grow linearly with the level,
+/// so a body half as tall meets about half the height at the same level; each level's
+/// promotion and demotion then measure the bodies of a class alike, where the absolute rows
+/// let the short bodies (10 cm stairs are 0.8 of a 12 cm stance, 0.3 of Go2's) hold their
+/// envs' levels down for the tall ones.
+pub fn terrain_row(cfg: &LocoCurriculumConfig, level: usize, rows: usize, standing: f32) -> usize {
+    match cfg.size_reference {
+        Some(h) => ((level as f32 * standing / h).round() as usize).min(rows - 1),
+        None => level.min(rows - 1),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -422,6 +436,7 @@ mod tests {
         let cfg = LocoCurriculumConfig {
             promote: 1.0,
             demote: 0.5,
+            size_reference: None,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         use rand::SeedableRng;
@@ -429,6 +444,25 @@ mod tests {
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 10.0, 5.0, &mut rng), 2);
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 6.0, 5.0, &mut rng), 3);
         assert!(next_level(&cfg, (9, 10), 6.0, 10.0, 5.0, &mut rng) < 10);
+    }
+
+    /// Without a reference every body walks its level's row; with one, a body half as tall
+    /// walks half the level's row, a taller one a harder row, never past the last.
+    #[test]
+    fn terrain_rows_scale_with_the_bodys_height() {
+        let mut cfg = LocoCurriculumConfig {
+            promote: 0.8,
+            demote: 0.5,
+            size_reference: None,
+        };
+        assert_eq!(terrain_row(&cfg, 6, 10, 0.15), 6);
+        assert_eq!(terrain_row(&cfg, 12, 10, 0.3), 9);
+        cfg.size_reference = Some(0.3);
+        assert_eq!(terrain_row(&cfg, 6, 10, 0.3), 6);
+        assert_eq!(terrain_row(&cfg, 6, 10, 0.15), 3);
+        assert_eq!(terrain_row(&cfg, 6, 10, 0.39), 8);
+        assert_eq!(terrain_row(&cfg, 6, 10, 0.6), 9);
+        assert_eq!(terrain_row(&cfg, 0, 10, 0.6), 0);
     }
 
     /// A body told to walk a circle was asked to end where it began; one told to walk
