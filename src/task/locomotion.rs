@@ -262,10 +262,9 @@ pub fn next_level(
 /// The terrain row a body standing `standing` m tall walks at curriculum `level` of `rows`:
 /// the level itself, or with a `size_reference` h_ref the level scaled by standing / h_ref
 /// and clamped to the grid. The rows' risers, blocks and bumps grow linearly with the level,
-/// so a body half as tall meets about half the height at the same level; each level's
-/// promotion and demotion then measure the bodies of a class alike, where the absolute rows
-/// let the short bodies (10 cm stairs are 0.8 of a 12 cm stance, 0.3 of Go2's) hold their
-/// envs' levels down for the tall ones.
+/// so a body half as tall meets about half the height at the same level (10 cm stairs are
+/// 0.8 of a 12 cm stance, 0.3 of Go2's). A warm-started probe with it (README, "Rows in
+/// proportion to the legs") did not lower the falls on the upper levels.
 pub fn terrain_row(cfg: &LocoCurriculumConfig, level: usize, rows: usize, standing: f32) -> usize {
     match cfg.size_reference {
         Some(h) => ((level as f32 * standing / h).round() as usize).min(rows - 1),
