@@ -136,9 +136,10 @@ fn the_route_direction_fades_out_over_the_last_tolerance() {
     }
 }
 
-/// `--init` from a locomotion checkpoint widens its networks onto the navigation rows: on any
-/// row the expert's action means and values are the locomotion policy's on the row's
-/// locomotion part, whatever the navigation inputs after it say.
+/// `--init` from a locomotion checkpoint widens its networks onto the navigation rows and
+/// wider hidden layers: on any row the expert's action means and values are the locomotion
+/// policy's on the row's locomotion part, whatever the navigation inputs after it say. Into
+/// narrower hidden layers it does not go.
 #[test]
 fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
     let loco_cfg = tiny("quad_loco_small.toml");
@@ -148,7 +149,10 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
     let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
     xnav::run::checkpoint::seal(&stem, 1).unwrap();
 
-    let nav_cfg = tiny("quad_small.toml");
+    // Onto wider hidden layers too (`--init` into a file whose [policy] is wider).
+    let mut nav_cfg = tiny("quad_small.toml");
+    nav_cfg.policy.actor_hidden = vec![24];
+    nav_cfg.policy.critic_hidden = vec![20];
     let expert = warm_trainer(&nav_cfg, &weights).unwrap();
     assert!(expert.layout.extends(&loco.layout));
     assert_eq!(expert.layout.len, loco.layout.len + QUAD_NAV);
@@ -183,6 +187,12 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
         assert!((a - b).abs() < 1e-5, "{a} against {b}");
     }
     assert_eq!(expert.ppo.model.std(), loco.ppo.model.std());
+    let mut narrow_cfg = tiny("quad_small.toml");
+    narrow_cfg.policy.actor_hidden = vec![8];
+    let err = warm_trainer(&narrow_cfg, &weights)
+        .err()
+        .expect("narrower hidden layers");
+    assert!(err.to_string().contains("[policy]"), "{err}");
 
     // The other way round, a navigation checkpoint's rows are not a locomotion file's.
     let nav_stem = common::scratch("quad-nav", "narrow").join("iter_0");

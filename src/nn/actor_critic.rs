@@ -50,14 +50,15 @@ impl ActorCritic {
         }
     }
 
-    /// The same actor and critic reading `extra` more observations after their own, with zero
-    /// weights (a warm start onto a wider observation, `Mlp::widen`).
-    pub fn widen(self, extra: usize) -> Self {
-        ActorCritic {
-            actor: self.actor.widen(extra),
-            critic: self.critic.widen(extra),
+    /// This actor and critic inside `into`'s wider ones (more observations after its own, wider
+    /// hidden layers; `Mlp::embed`), its action noise kept: a warm start that acts and values as
+    /// this policy did. `None` where the networks do not nest.
+    pub fn embed(self, into: ActorCritic) -> Option<Self> {
+        Some(ActorCritic {
+            actor: self.actor.embed(into.actor)?,
+            critic: self.critic.embed(into.critic)?,
             log_std: self.log_std,
-        }
+        })
     }
 
     /// The same policy for actions measured in units `factor` times the size of its own: the

@@ -14,7 +14,7 @@ pub trait RowLayout:
     fn row_len(&self) -> usize;
     fn scan_points(&self) -> usize;
     /// Whether rows of `self` begin with rows of `base` and only add values after them, so
-    /// that a network reading `base` widens to read `self` (`ActorCritic::widen`).
+    /// that a network reading `base` widens to read `self` (`ActorCritic::embed`).
     fn extends(&self, _base: &Self) -> bool {
         false
     }

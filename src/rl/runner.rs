@@ -172,22 +172,30 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 
 /// A fresh run on `cfg` that starts from the policy `weights` (a `.safetensors` beside its
 /// `.json`: a checkpoint or a shipped policy), which reads the same observation rows or rows
-/// that this configuration's extend (`RowLayout::extends`: the networks then widen, the new
-/// inputs' weights zero). The normaliser starts from the policy's moments on its inputs (0
-/// and 1 on new ones) with a count of zero, so that the run's first rows replace them: the
-/// policy as it stands acts as it did, and the run standardises over its own envs. Where the
+/// that this configuration's extend (`RowLayout::extends`), into the configuration's networks,
+/// as deep and at least as wide (`ActorCritic::embed`: the new inputs and units start silent).
+/// The normaliser starts from the policy's moments on its inputs (0 and 1 on new ones) with a
+/// count of zero, so that the run's first rows replace them: the policy as it stands acts as
+/// it did, and the run standardises over its own envs. Where the
 /// configuration's action scale differs from the policy's, its actions are rescaled to ask for
 /// the same joint targets (`ActorCritic::scale_actions`).
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
     let mut trainer = Trainer::new(cfg)?;
     let meta = fitting_meta(&trainer, weights, true)?;
-    let (from, to) = (C::row_len(&meta.layout), C::row_len(&trainer.layout));
+    let from = C::row_len(&meta.layout);
     let n = &mut trainer.normalizer;
     n.mean[..from].copy_from_slice(&meta.normalizer.mean);
     n.var[..from].copy_from_slice(&meta.normalizer.var);
-    let blank = ActorCritic::new(from, C::ACTIONS, cfg.net(), &train_device());
+    let blank = ActorCritic::new(from, C::ACTIONS, meta.config.net(), &train_device());
     let model = load_weights(blank, weights, None)?
-        .widen(to - from)
+        .embed(trainer.ppo.model.clone())
+        .ok_or_else(|| {
+            Error::config(
+                weights,
+                "its networks do not fit in this configuration's: [policy] needs as many hidden \
+                 layers, each at least as wide",
+            )
+        })?
         .scale_actions(meta.config.action_scale() / cfg.action_scale());
     trainer.warm_start(model, weights.display().to_string(), meta.iteration);
     Ok(trainer)
