@@ -27,9 +27,11 @@ pub struct Args {
     #[arg(long, value_name = "CKPT|latest")]
     resume: Option<PathBuf>,
     /// Start a new run (iteration 0, fresh optimiser, curriculum and normaliser) from the weights
-    /// of another run's checkpoint that reads the same observation rows: a warm start, e.g. the
-    /// large-class locomotion policy from the small one (its actions rescaled to the file's
-    /// action scale, so that it asks for the joint targets it asked for).
+    /// of another run's checkpoint that reads the same observation rows or fewer: a warm start,
+    /// e.g. the large-class locomotion policy from the small one (its actions rescaled to the
+    /// file's action scale, so that it asks for the joint targets it asked for). The file's
+    /// networks may be wider (as many hidden layers, each as wide or wider): the new inputs and
+    /// units start silent, and the policy acts as it did.
     #[arg(long, value_name = "CKPT", conflicts_with = "resume")]
     init: Option<PathBuf>,
 }
