@@ -60,10 +60,14 @@ impl Mlp {
             let old_columns = Tensor::cat(vec![w, zeros], 0);
             new.weight =
                 Param::from_tensor(v.slice_assign([0..wide_i, 0..o], old_columns).detach());
-            if let (Some(b), Some(nb)) = (old.bias, new.bias.take()) {
-                let bias = nb.val().slice_assign(0..o, b.val());
-                new.bias = Some(Param::from_tensor(bias.detach()));
+            // An old unit without a bias keeps none in effect: its share of `into`'s is zero.
+            new.bias = match (old.bias, new.bias.take()) {
+                (Some(b), Some(nb)) => Some(nb.val().slice_assign(0..o, b.val())),
+                (None, Some(nb)) => Some(nb.val().slice_fill(0..o, 0.0)),
+                (None, None) => None,
+                (Some(_), None) => return None,
             }
+            .map(|b| Param::from_tensor(b.detach()));
         }
         Some(into)
     }

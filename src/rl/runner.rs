@@ -176,9 +176,9 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 /// as deep and at least as wide (`ActorCritic::embed`: the new inputs and units start silent).
 /// The normaliser starts from the policy's moments on its inputs (0 and 1 on new ones) with a
 /// count of zero, so that the run's first rows replace them: the policy as it stands acts as
-/// it did, and the run standardises over its own envs. Where the
-/// configuration's action scale differs from the policy's, its actions are rescaled to ask for
-/// the same joint targets (`ActorCritic::scale_actions`).
+/// it did, and the run standardises over its own envs. Where the configuration's action scale
+/// differs from the policy's, its actions are rescaled to ask for the same joint targets
+/// (`ActorCritic::scale_actions`).
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
     let mut trainer = Trainer::new(cfg)?;
     let meta = fitting_meta(&trainer, weights, true)?;
