@@ -141,6 +141,12 @@ pub struct LocoCurriculumConfig {
     /// its level's row, as the shipped policies were trained.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub size_reference: Option<f32>,
+    /// Each env keeps one column of the grid, and so one terrain kind, for the whole run and
+    /// climbs that kind's rows (legged_gym's `terrain_types`); false or absent: each episode
+    /// draws a random column of its level's row, so that one level serves every kind, as the
+    /// shipped policies were trained (`task::locomotion::terrain_column`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fixed_columns: bool,
 }
 
 impl LocoConfig {

@@ -2,7 +2,8 @@
 //! world on a hard-terrain subfield, writing its observation into one row-major buffer.
 //!
 //! Per episode an env draws a body (or keeps its named one), a subfield at its level (the
-//! row scaled by the body's height where the curriculum has a `size_reference`), the
+//! row scaled by the body's height where the curriculum has a `size_reference`; its own
+//! column where the curriculum has `fixed_columns`, else a random one), the
 //! domain randomisation (friction, added base mass, PD gain factor, action delay, push period)
 //! and a gait frequency. A blown-up world (non-finite state, runaway velocity, a base through
 //! the ground) ends only its own episode; the count is kept. A body falls when its base or a
@@ -26,7 +27,7 @@ use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
 use crate::task::curriculum;
 use crate::task::locomotion::{
-    next_level, reward, sample_command, terrain_row, CommandedPose, LocoState,
+    next_level, reward, sample_command, terrain_column, terrain_row, CommandedPose, LocoState,
 };
 use crate::task::quad_nav::route_command;
 use crate::task::reward::{StepState, Terms};
@@ -504,10 +505,19 @@ impl Slot {
         let field = match fixed {
             Some(start) => start.field,
             None => {
-                let row = ctx.task.as_ref().map_or(level, |t| {
-                    terrain_row(&t.curriculum, level, grid.rows, body.standing_height())
-                });
-                row * grid.cols + rng.random_range(0..grid.cols)
+                let (row, col) = match &ctx.task {
+                    Some(t) => (
+                        terrain_row(&t.curriculum, level, grid.rows, body.standing_height()),
+                        terrain_column(
+                            &t.curriculum,
+                            (index, ctx.cfg.env.num_envs),
+                            grid.cols,
+                            rng,
+                        ),
+                    ),
+                    None => (level, rng.random_range(0..grid.cols)),
+                };
+                row * grid.cols + col
             }
         };
         let d = &ctx.cfg.domain_rand;

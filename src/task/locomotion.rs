@@ -272,6 +272,22 @@ pub fn terrain_row(cfg: &LocoCurriculumConfig, level: usize, rows: usize, standi
     }
 }
 
+/// The grid column env `index` of `num_envs` walks this episode: with `fixed_columns`
+/// legged_gym's `terrain_types`, the envs in equal blocks over the `cols` columns, each block
+/// keeping its column; else a random column per episode.
+pub fn terrain_column(
+    cfg: &LocoCurriculumConfig,
+    (index, num_envs): (usize, usize),
+    cols: usize,
+    rng: &mut impl Rng,
+) -> usize {
+    if cfg.fixed_columns {
+        index * cols / num_envs.max(1)
+    } else {
+        rng.random_range(0..cols)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -436,6 +452,7 @@ mod tests {
             promote: 1.0,
             demote: 0.5,
             size_reference: None,
+            fixed_columns: false,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         use rand::SeedableRng;
@@ -453,6 +470,7 @@ mod tests {
             promote: 0.8,
             demote: 0.5,
             size_reference: None,
+            fixed_columns: false,
         };
         assert_eq!(terrain_row(&cfg, 6, 10, 0.15), 6);
         assert_eq!(terrain_row(&cfg, 12, 10, 0.3), 9);
@@ -462,6 +480,32 @@ mod tests {
         assert_eq!(terrain_row(&cfg, 6, 10, 0.39), 8);
         assert_eq!(terrain_row(&cfg, 6, 10, 0.6), 9);
         assert_eq!(terrain_row(&cfg, 0, 10, 0.6), 0);
+    }
+
+    /// With fixed columns an env walks the same column in every episode and the envs fill
+    /// the columns in equal blocks; without, one env's episodes visit many columns.
+    #[test]
+    fn fixed_columns_keep_each_env_on_one_kind() {
+        use rand::SeedableRng;
+        let mut cfg = LocoCurriculumConfig {
+            promote: 0.8,
+            demote: 0.5,
+            size_reference: None,
+            fixed_columns: true,
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+        let mut per_column = [0; 10];
+        for i in 0..1000 {
+            let c = terrain_column(&cfg, (i, 1000), 10, &mut rng);
+            assert_eq!(terrain_column(&cfg, (i, 1000), 10, &mut rng), c);
+            per_column[c] += 1;
+        }
+        assert_eq!(per_column, [100; 10]);
+        cfg.fixed_columns = false;
+        let seen: std::collections::HashSet<usize> = (0..50)
+            .map(|_| terrain_column(&cfg, (3, 1000), 10, &mut rng))
+            .collect();
+        assert!(seen.len() > 5, "{seen:?}");
     }
 
     /// A body told to walk a circle was asked to end where it began; one told to walk
