@@ -196,11 +196,11 @@ pub fn learner(cfg: &WheelConfig, epochs: usize) -> LearnerBench {
     rollout.log_probs.fill(-2.0);
     rollout.log_std = vec![0.0; WHEELED_ACTION];
     rollout.compute_returns(&vec![0.0; envs], cfg.ppo.gamma, cfg.ppo.lambda);
-    ppo.update(&rollout, &mut rng);
+    ppo.update(&rollout, &mut rng, true);
     let epoch_s: Vec<f64> = (0..epochs)
         .map(|_| {
             let t = Instant::now();
-            ppo.update(&rollout, &mut rng);
+            ppo.update(&rollout, &mut rng, true);
             t.elapsed().as_secs_f64()
         })
         .collect();

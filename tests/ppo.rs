@@ -58,6 +58,41 @@ fn bandit_rollout(ppo: &Ppo, rollout: &mut Rollout, rng: &mut ChaCha8Rng) -> f32
     err / n as f32
 }
 
+/// A warm start's critic warm-up (`ppo.critic_warmup`): updates without the actor fit the
+/// critic to the new returns and leave the policy it took over, its noise and the learning
+/// rate as they were.
+#[test]
+fn a_critic_only_update_leaves_the_actor_and_fits_the_value() {
+    let cfg = WheelConfig::shipped().ppo;
+    let dev = train_device();
+    dev.seed(5);
+    let model = ActorCritic::new(2, 2, &net(vec![32, 32]), &dev);
+    let mut ppo = Ppo::new(model, cfg, dev);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut rollout = Rollout::new(1, 512, 2, 2);
+    bandit_rollout(&ppo, &mut rollout, &mut rng);
+    let probe = matrix(rollout.obs[..64].to_vec(), 32, 2, &device());
+    let before = ppo.inference();
+    let (means, std) = (values(before.policy(probe.clone()).mean), before.std());
+    let value_error = |ppo: &Ppo, rollout: &Rollout| {
+        let obs = matrix(rollout.obs.clone(), 512, 2, &device());
+        let v = values(ppo.inference().value(obs));
+        v.iter().zip(&rollout.returns).map(|(v, r)| (v - r).powi(2)).sum::<f32>() / 512.0
+    };
+    let (first, lr) = (value_error(&ppo, &rollout), ppo.learning_rate);
+    for _ in 0..30 {
+        ppo.update(&rollout, &mut rng, false);
+        bandit_rollout(&ppo, &mut rollout, &mut rng);
+    }
+    let after = ppo.inference();
+    assert_eq!(values(after.policy(probe).mean), means);
+    assert_eq!(after.std(), std);
+    assert_eq!(ppo.learning_rate, lr);
+    let last = value_error(&ppo, &rollout);
+    // The returns' own variance given x is about 0.9 of the first error's 1.6.
+    assert!(last < 0.7 * first, "value error {first} -> {last}");
+}
+
 #[test]
 fn ppo_learns_a_contextual_bandit_in_a_few_dozen_iterations() {
     let cfg = WheelConfig::shipped().ppo;
@@ -70,7 +105,7 @@ fn ppo_learns_a_contextual_bandit_in_a_few_dozen_iterations() {
     let first = bandit_rollout(&ppo, &mut rollout, &mut rng);
     let mut last = first;
     for _ in 0..60 {
-        ppo.update(&rollout, &mut rng);
+        ppo.update(&rollout, &mut rng, true);
         last = bandit_rollout(&ppo, &mut rollout, &mut rng);
     }
     // The untrained mean action is about 0, so its error is about E‖x‖² = 2/3.
@@ -167,10 +202,10 @@ fn a_resumed_run_makes_the_same_next_update() {
     }
     rollout.log_std = run.ppo.model.std().iter().map(|s| s.ln()).collect();
     rollout.compute_returns(&[0.0; 16], 0.99, 0.95);
-    let a = run.ppo.update(&rollout, &mut ChaCha8Rng::seed_from_u64(1));
+    let a = run.ppo.update(&rollout, &mut ChaCha8Rng::seed_from_u64(1), true);
     let b = resumed
         .ppo
-        .update(&rollout, &mut ChaCha8Rng::seed_from_u64(1));
+        .update(&rollout, &mut ChaCha8Rng::seed_from_u64(1), true);
     assert_eq!(a, b);
     let probe = matrix(
         rollout.obs[..run.layout.len * 4].to_vec(),

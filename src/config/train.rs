@@ -73,6 +73,12 @@ pub struct PpoConfig {
     /// only so that checkpoints made before the key existed load.
     #[serde(default)]
     pub bounds_coef: f32,
+    /// Iterations at the start of a run in which only the critic learns (`rl::ppo::Ppo::
+    /// update`): a warm start's critic valued another task's returns, and its advantages
+    /// would move the actor it took over. Defaults to 0 so that earlier files and
+    /// checkpoints load.
+    #[serde(default)]
+    pub critic_warmup: usize,
     pub learning_rate: f64,
     pub desired_kl: f64,
     pub lr_bounds: [f64; 2],
@@ -152,6 +158,7 @@ impl PpoConfig {
         c.within("ppo.value_coef", self.value_coef, 0.0, 100.0);
         c.within("ppo.entropy_coef", self.entropy_coef, 0.0, 1.0);
         c.within("ppo.bounds_coef", self.bounds_coef, 0.0, 100.0);
+        c.within("ppo.critic_warmup", self.critic_warmup, 0, 100_000);
         c.within("ppo.desired_kl", self.desired_kl, 0.0, 1.0);
         c.range("ppo.lr_bounds", self.lr_bounds, 1e-8, 1.0);
         c.within(

@@ -116,8 +116,10 @@ impl Ppo {
         self.model.valid()
     }
 
-    /// `epochs` passes over the rollout in `minibatches` shuffled minibatches.
-    pub fn update(&mut self, rollout: &Rollout, rng: &mut impl Rng) -> UpdateStats {
+    /// `epochs` passes over the rollout in `minibatches` shuffled minibatches. Without
+    /// `actor` only the value loss is minimised: the actor and its noise stay as they are, and
+    /// so does the learning rate, which the KL would otherwise raise at every step.
+    pub fn update(&mut self, rollout: &Rollout, rng: &mut impl Rng, actor: bool) -> UpdateStats {
         let n = rollout.len();
         let batch = n / self.cfg.minibatches;
         let (d, a) = (rollout.obs_dim, rollout.act_dim);
@@ -147,20 +149,26 @@ impl Ppo {
                 let new_means = values(pi.mean.clone().detach());
                 let log_std = self.model.std().iter().map(|s| s.ln()).collect::<Vec<_>>();
                 let kl = gaussian_kl(&old_means, &rollout.log_std, &new_means, &log_std);
-                self.learning_rate = adapt_learning_rate(
-                    self.learning_rate,
-                    kl,
-                    self.cfg.desired_kl,
-                    self.cfg.lr_bounds,
-                );
+                if actor {
+                    self.learning_rate = adapt_learning_rate(
+                        self.learning_rate,
+                        kl,
+                        self.cfg.desired_kl,
+                        self.cfg.lr_bounds,
+                    );
+                }
 
                 let bounds = bounds_loss(pi.mean.clone());
                 let surrogate = surrogate_loss(pi.log_prob(actions), old_lp, adv, self.cfg.clip);
                 let v = value_loss(self.model.value(obs), old_v, ret, self.cfg.clip);
                 let entropy = pi.entropy().mean();
-                let loss = surrogate.clone() + v.clone() * self.cfg.value_coef
-                    - entropy.clone() * self.cfg.entropy_coef
-                    + bounds.clone() * self.cfg.bounds_coef;
+                let loss = if actor {
+                    surrogate.clone() + v.clone() * self.cfg.value_coef
+                        - entropy.clone() * self.cfg.entropy_coef
+                        + bounds.clone() * self.cfg.bounds_coef
+                } else {
+                    v.clone() * self.cfg.value_coef
+                };
 
                 let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
                 clip_global_norm(&self.model, &mut grads, self.cfg.max_grad_norm);

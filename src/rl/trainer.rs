@@ -162,7 +162,8 @@ impl<C: TrainTask> Trainer<C> {
         let env_s = t0.elapsed().as_secs_f64();
 
         let t1 = Instant::now();
-        let update = self.ppo.update(&self.rollout, &mut self.rng);
+        let actor = self.iteration >= self.cfg.ppo().critic_warmup;
+        let update = self.ppo.update(&self.rollout, &mut self.rng, actor);
         let learner_s = t1.elapsed().as_secs_f64();
 
         self.env_steps += (steps * n) as u64;
