@@ -117,8 +117,9 @@ impl Ppo {
     }
 
     /// `epochs` passes over the rollout in `minibatches` shuffled minibatches. Without
-    /// `actor` only the value loss is minimised: the actor and its noise stay as they are, and
-    /// so does the learning rate, which the KL would otherwise raise at every step.
+    /// `actor` only the value loss is minimised and the actor is not run (no graph is built
+    /// for it): the actor and its noise stay as they are, and so does the learning rate,
+    /// which a KL of zero would raise at every step.
     pub fn update(&mut self, rollout: &Rollout, rng: &mut impl Rng, actor: bool) -> UpdateStats {
         let n = rollout.len();
         let batch = n / self.cfg.minibatches;
@@ -145,42 +146,38 @@ impl Ppo {
                 let (old_lp, adv) = (col(&rollout.log_probs), col(&rollout.advantages));
                 let (old_v, ret) = (col(&rollout.values), col(&rollout.returns));
 
-                let pi = self.model.policy(obs.clone());
-                let new_means = values(pi.mean.clone().detach());
-                let log_std = self.model.std().iter().map(|s| s.ln()).collect::<Vec<_>>();
-                let kl = gaussian_kl(&old_means, &rollout.log_std, &new_means, &log_std);
-                if actor {
+                let v = value_loss(self.model.value(obs.clone()), old_v, ret, self.cfg.clip);
+                let loss = if actor {
+                    let pi = self.model.policy(obs);
+                    let new_means = values(pi.mean.clone().detach());
+                    let log_std = self.model.std().iter().map(|s| s.ln()).collect::<Vec<_>>();
+                    let kl = gaussian_kl(&old_means, &rollout.log_std, &new_means, &log_std);
                     self.learning_rate = adapt_learning_rate(
                         self.learning_rate,
                         kl,
                         self.cfg.desired_kl,
                         self.cfg.lr_bounds,
                     );
-                }
-
-                let bounds = bounds_loss(pi.mean.clone());
-                let surrogate = surrogate_loss(pi.log_prob(actions), old_lp, adv, self.cfg.clip);
-                let v = value_loss(self.model.value(obs), old_v, ret, self.cfg.clip);
-                let entropy = pi.entropy().mean();
-                let loss = if actor {
-                    surrogate.clone() + v.clone() * self.cfg.value_coef
-                        - entropy.clone() * self.cfg.entropy_coef
-                        + bounds.clone() * self.cfg.bounds_coef
+                    let bounds = bounds_loss(pi.mean.clone());
+                    let surrogate =
+                        surrogate_loss(pi.log_prob(actions), old_lp, adv, self.cfg.clip);
+                    let entropy = pi.entropy().mean();
+                    stats.surrogate_loss += surrogate.clone().into_scalar::<f32>();
+                    stats.entropy += entropy.clone().into_scalar::<f32>();
+                    stats.bounds_loss += bounds.clone().into_scalar::<f32>();
+                    stats.kl += kl as f32;
+                    surrogate + v.clone() * self.cfg.value_coef - entropy * self.cfg.entropy_coef
+                        + bounds * self.cfg.bounds_coef
                 } else {
                     v.clone() * self.cfg.value_coef
                 };
+                stats.value_loss += v.into_scalar::<f32>();
 
                 let mut grads = GradientsParams::from_grads(loss.backward(), &self.model);
                 clip_global_norm(&self.model, &mut grads, self.cfg.max_grad_norm);
                 self.model = self
                     .optim
                     .step(self.learning_rate, self.model.clone(), grads);
-
-                stats.surrogate_loss += surrogate.into_scalar::<f32>();
-                stats.value_loss += v.into_scalar::<f32>();
-                stats.entropy += entropy.into_scalar::<f32>();
-                stats.bounds_loss += bounds.into_scalar::<f32>();
-                stats.kl += kl as f32;
                 count += 1;
             }
         }
