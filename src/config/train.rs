@@ -91,6 +91,12 @@ pub struct TrainConfig {
     pub iterations: usize,
     pub checkpoint_every: usize,
     pub seed: u64,
+    /// A warm start (`--init`) keeps the policy's normaliser, frozen, on the inputs it read,
+    /// and standardises only the new ones (`rl::runner::warm_trainer`); false: every input
+    /// is standardised afresh over the run's envs. Defaults to false, as the shipped runs
+    /// were warm-started.
+    #[serde(default)]
+    pub keep_normalizer: bool,
 }
 
 impl RewardConfig {

@@ -12,6 +12,10 @@ pub struct Normalizer {
     pub mean: Vec<f32>,
     pub var: Vec<f32>,
     pub count: u64,
+    /// The first this many values keep their moments: the inputs a warm-started policy read,
+    /// standardised as it learned them (`train.keep_normalizer`). 0 in files made before.
+    #[serde(default)]
+    pub frozen: usize,
 }
 
 impl Normalizer {
@@ -20,6 +24,7 @@ impl Normalizer {
             mean: vec![0.0; dim],
             var: vec![1.0; dim],
             count: 0,
+            frozen: 0,
         }
     }
 
@@ -46,7 +51,8 @@ impl Normalizer {
         None
     }
 
-    /// Folds a batch of rows into the running moments (Chan et al.'s parallel update).
+    /// Folds a batch of rows into the running moments (Chan et al.'s parallel update), all
+    /// but the `frozen` first values.
     pub fn update(&mut self, rows: &[f32]) {
         let d = self.dim();
         let n = rows.len() / d;
@@ -69,7 +75,7 @@ impl Normalizer {
         batch_var.iter_mut().for_each(|v| *v /= n as f64);
         let total = self.count + n as u64;
         let w = n as f64 / total as f64;
-        for k in 0..d {
+        for k in self.frozen.min(d)..d {
             let delta = batch_mean[k] - self.mean[k] as f64;
             let mean = self.mean[k] as f64 + w * delta;
             let var =
@@ -119,5 +125,16 @@ mod tests {
         let mut x = vec![whole.mean[0], whole.mean[1]];
         whole.apply(&mut x);
         assert!(x.iter().all(|v| v.abs() < 1e-6));
+    }
+
+    #[test]
+    fn frozen_values_keep_their_moments() {
+        let mut n = Normalizer::new(3);
+        n.mean = vec![5.0, 5.0, 5.0];
+        n.var = vec![4.0, 4.0, 4.0];
+        n.frozen = 2;
+        n.update(&[0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        assert_eq!((&n.mean[..2], &n.var[..2]), (&[5.0, 5.0][..], &[4.0, 4.0][..]));
+        assert!((n.mean[2] - 0.5).abs() < 1e-6 && (n.var[2] - 0.25).abs() < 1e-6);
     }
 }

@@ -175,8 +175,11 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 /// that this configuration's extend (`RowLayout::extends`), into the configuration's networks,
 /// as deep and at least as wide (`ActorCritic::embed`: the new inputs and units start silent).
 /// The normaliser starts from the policy's moments on its inputs (0 and 1 on new ones) with a
-/// count of zero, so that the run's first rows replace them: the policy as it stands acts as
-/// it did, and the run standardises over its own envs. Where the configuration's action scale
+/// count of zero, so that the run's first rows replace them and the run standardises over its
+/// own envs; with `train.keep_normalizer` the policy's inputs keep its moments, frozen, and
+/// only the new ones are standardised, so that the policy reads its inputs as it learned them
+/// (a navigation task's route commands, all forward, standardised afresh, read a stop as a
+/// fast walk backward). Where the configuration's action scale
 /// differs from the policy's, its actions are rescaled to ask for the same joint targets
 /// (`ActorCritic::scale_actions`).
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
@@ -186,6 +189,9 @@ pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>>
     let n = &mut trainer.normalizer;
     n.mean[..from].copy_from_slice(&meta.normalizer.mean);
     n.var[..from].copy_from_slice(&meta.normalizer.var);
+    if cfg.run().keep_normalizer {
+        n.frozen = from;
+    }
     let blank = ActorCritic::new(from, C::ACTIONS, meta.config.net(), &train_device());
     let model = load_weights(blank, weights, None)?
         .embed(trainer.ppo.model.clone())
