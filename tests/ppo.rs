@@ -77,7 +77,11 @@ fn a_critic_only_update_leaves_the_actor_and_fits_the_value() {
     let value_error = |ppo: &Ppo, rollout: &Rollout| {
         let obs = matrix(rollout.obs.clone(), 512, 2, &device());
         let v = values(ppo.inference().value(obs));
-        v.iter().zip(&rollout.returns).map(|(v, r)| (v - r).powi(2)).sum::<f32>() / 512.0
+        v.iter()
+            .zip(&rollout.returns)
+            .map(|(v, r)| (v - r).powi(2))
+            .sum::<f32>()
+            / 512.0
     };
     let (first, lr) = (value_error(&ppo, &rollout), ppo.learning_rate);
     for _ in 0..30 {
@@ -202,7 +206,9 @@ fn a_resumed_run_makes_the_same_next_update() {
     }
     rollout.log_std = run.ppo.model.std().iter().map(|s| s.ln()).collect();
     rollout.compute_returns(&[0.0; 16], 0.99, 0.95);
-    let a = run.ppo.update(&rollout, &mut ChaCha8Rng::seed_from_u64(1), true);
+    let a = run
+        .ppo
+        .update(&rollout, &mut ChaCha8Rng::seed_from_u64(1), true);
     let b = resumed
         .ppo
         .update(&rollout, &mut ChaCha8Rng::seed_from_u64(1), true);

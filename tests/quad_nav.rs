@@ -206,6 +206,29 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
     assert!(err.to_string().contains("observation layout"), "{err}");
 }
 
+/// With `train.keep_normalizer` a warm start's iterations leave the locomotion policy's
+/// moments on its inputs as they were and standardise the navigation inputs over the run.
+#[test]
+fn a_kept_normaliser_reads_the_policy_inputs_as_it_learned_them() {
+    let loco_cfg = tiny("quad_loco_small.toml");
+    let mut loco = Trainer::new(&loco_cfg).unwrap();
+    let s = loco.iteration();
+    let stem = common::scratch("quad-nav", "keep").join("iter_1");
+    let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+    let mut nav_cfg = tiny("quad_small.toml");
+    nav_cfg.train.keep_normalizer = true;
+    let mut expert = warm_trainer(&nav_cfg, &weights).unwrap();
+    expert.iteration();
+    let (d, n) = (loco.layout.len, &expert.normalizer);
+    assert_eq!(n.frozen, d);
+    assert_eq!(
+        (&n.mean[..d], &n.var[..d]),
+        (&loco.normalizer.mean[..], &loco.normalizer.var[..])
+    );
+    assert!(n.mean[d..].iter().any(|m| *m != 0.0), "{:?}", &n.mean[d..]);
+}
+
 /// `--init` from the small class (0.25 rad per unit of action) into the large class's file
 /// (0.5 rad) halves the actions' means and standard deviations: the policy asks for the joint
 /// targets it asked for before.
