@@ -84,8 +84,18 @@ fn a_critic_only_update_leaves_the_actor_and_fits_the_value() {
             / 512.0
     };
     let (first, lr) = (value_error(&ppo, &rollout), ppo.learning_rate);
+    // The learning curve still shows the policy's entropy, Σ (ln σ + ½(1 + ln 2π)).
+    let entropy: f32 = std
+        .iter()
+        .map(|s| s.ln() + 0.5 * (1.0 + (2.0 * std::f32::consts::PI).ln()))
+        .sum();
     for _ in 0..30 {
-        ppo.update(&rollout, &mut rng, false);
+        let stats = ppo.update(&rollout, &mut rng, false);
+        assert!(
+            (stats.entropy - entropy).abs() < 1e-4,
+            "{} against {entropy}",
+            stats.entropy
+        );
         bandit_rollout(&ppo, &mut rollout, &mut rng);
     }
     let after = ppo.inference();

@@ -117,9 +117,10 @@ impl Ppo {
     }
 
     /// `epochs` passes over the rollout in `minibatches` shuffled minibatches. Without
-    /// `actor` only the value loss is minimised and the actor is not run (no graph is built
-    /// for it): the actor and its noise stay as they are, and so does the learning rate,
-    /// which a KL of zero would raise at every step.
+    /// `actor` only the value loss is minimised and the actor runs without autodiff, for the
+    /// entropy and bounds statistics (a graph of it would never be consumed): the actor and its
+    /// noise stay as they are, and so does the learning rate, which a KL of zero would raise
+    /// at every step.
     pub fn update(&mut self, rollout: &Rollout, rng: &mut impl Rng, actor: bool) -> UpdateStats {
         let n = rollout.len();
         let batch = n / self.cfg.minibatches;
@@ -169,6 +170,9 @@ impl Ppo {
                     surrogate + v.clone() * self.cfg.value_coef - entropy * self.cfg.entropy_coef
                         + bounds * self.cfg.bounds_coef
                 } else {
+                    let pi = self.model.valid().policy(obs);
+                    stats.entropy += pi.entropy().mean().into_scalar::<f32>();
+                    stats.bounds_loss += bounds_loss(pi.mean).into_scalar::<f32>();
                     v.clone() * self.cfg.value_coef
                 };
                 stats.value_loss += v.into_scalar::<f32>();
