@@ -136,6 +136,16 @@ fn the_route_direction_fades_out_over_the_last_tolerance() {
     }
 }
 
+/// A locomotion trainer on `cfg` after one iteration, and its checkpoint in scratch `dir`.
+fn loco_checkpoint(cfg: &LocoConfig, dir: &str) -> (Trainer<LocoConfig>, std::path::PathBuf) {
+    let mut loco = Trainer::new(cfg).unwrap();
+    let s = loco.iteration();
+    let stem = common::scratch("quad-nav", dir).join("iter_1");
+    let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
+    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+    (loco, weights)
+}
+
 /// `--init` from a locomotion checkpoint widens its networks onto the navigation rows and
 /// wider hidden layers: on any row the expert's action means and values are the locomotion
 /// policy's on the row's locomotion part, whatever the navigation inputs after it say. Into
@@ -143,11 +153,7 @@ fn the_route_direction_fades_out_over_the_last_tolerance() {
 #[test]
 fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
     let loco_cfg = tiny("quad_loco_small.toml");
-    let mut loco = Trainer::new(&loco_cfg).unwrap();
-    let s = loco.iteration();
-    let stem = common::scratch("quad-nav", "warm").join("iter_1");
-    let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
-    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+    let (loco, weights) = loco_checkpoint(&loco_cfg, "warm");
 
     // Onto wider hidden layers too (`--init` into a file whose [policy] is wider).
     let mut nav_cfg = tiny("quad_small.toml");
@@ -210,12 +216,7 @@ fn a_navigation_expert_warm_starts_from_locomotion_and_acts_as_it_did() {
 /// moments on its inputs as they were and standardise the navigation inputs over the run.
 #[test]
 fn a_kept_normaliser_reads_the_policy_inputs_as_it_learned_them() {
-    let loco_cfg = tiny("quad_loco_small.toml");
-    let mut loco = Trainer::new(&loco_cfg).unwrap();
-    let s = loco.iteration();
-    let stem = common::scratch("quad-nav", "keep").join("iter_1");
-    let weights = save_checkpoint(&loco, &stem, &s, 1.0, "test").unwrap();
-    xnav::run::checkpoint::seal(&stem, 1).unwrap();
+    let (loco, weights) = loco_checkpoint(&tiny("quad_loco_small.toml"), "keep");
     let mut nav_cfg = tiny("quad_small.toml");
     nav_cfg.train.keep_normalizer = true;
     let mut expert = warm_trainer(&nav_cfg, &weights).unwrap();
