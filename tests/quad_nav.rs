@@ -26,6 +26,7 @@ fn tiny(name: &str) -> LocoConfig {
     let mut cfg = shipped(name);
     cfg.sim.env.num_envs = 6;
     cfg.sim.terrain.rows = 3;
+    cfg.sim.terrain.initial_level_max = cfg.sim.terrain.initial_level_max.min(2);
     cfg.ppo.steps_per_env = 8;
     cfg.ppo.epochs = 1;
     cfg.ppo.minibatches = 2;

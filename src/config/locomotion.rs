@@ -147,6 +147,11 @@ pub struct LocoCurriculumConfig {
     /// shipped policies were trained (`task::locomotion::terrain_column`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub fixed_columns: bool,
+    /// The share of episodes whose row is drawn uniformly, as the held-out trials draw theirs,
+    /// instead of moved by the rule (`task::curriculum::uniform_level`); 0 or absent, the rule
+    /// alone, as the shipped locomotion policies were trained.
+    #[serde(default)]
+    pub uniform_share: f32,
 }
 
 impl LocoConfig {
@@ -197,6 +202,12 @@ impl Validate for LocoConfig {
         }
         c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
         c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);
+        c.within(
+            "curriculum.uniform_share",
+            self.curriculum.uniform_share,
+            0.0,
+            1.0,
+        );
         if let Some(h) = self.curriculum.size_reference {
             c.within("curriculum.size_reference", h, 0.05, 2.0);
         }

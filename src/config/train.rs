@@ -26,6 +26,11 @@ pub struct RewardConfig {
 pub struct CurriculumConfig {
     pub sigma_close: f32,
     pub sigma_far: f32,
+    /// The share of episodes whose level is drawn uniformly over the rows, as the held-out
+    /// trials draw theirs, instead of moved by the rule (`task::curriculum::next_level`).
+    /// Defaults to 0, the paper's curriculum alone, so that earlier files and checkpoints load.
+    #[serde(default)]
+    pub uniform_share: f32,
 }
 
 /// The networks' activation.
@@ -121,6 +126,7 @@ impl CurriculumConfig {
     pub fn check(&self, c: &mut Check) {
         c.within("curriculum.sigma_close", self.sigma_close, 0.05, 10.0);
         c.within("curriculum.sigma_far", self.sigma_far, 0.05, 50.0);
+        c.within("curriculum.uniform_share", self.uniform_share, 0.0, 1.0);
         c.holds(
             "curriculum.sigma_far",
             self.sigma_far >= self.sigma_close,

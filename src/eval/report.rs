@@ -48,6 +48,8 @@ pub struct Summary {
     /// Per terrain kind of the layouts (the quadrupeds' trials; empty on wheels).
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub per_kind: BTreeMap<&'static str, KindFigures>,
+    /// Every trial's outcome, in trial order.
+    pub trial_results: Vec<TrialResult>,
 }
 
 /// SR, SPL and fall rate over one terrain kind's trials.
@@ -58,6 +60,8 @@ pub struct KindFigures {
     pub spl: f64,
     pub fall_rate: f64,
     pub falls_by_cause: BTreeMap<Fall, f64>,
+    /// The share of the trials that fell after first reaching the goal tolerance.
+    pub fell_after_arrival: f64,
 }
 
 impl KindFigures {
@@ -68,8 +72,18 @@ impl KindFigures {
             spl: spl(results),
             fall_rate: fall_rate(results),
             falls_by_cause: falls_by_cause(results),
+            fell_after_arrival: fell_after_arrival(results),
         }
     }
+}
+
+/// The share of `results` that fell after first coming within the goal tolerance.
+fn fell_after_arrival(results: &[TrialResult]) -> f64 {
+    mean(
+        results
+            .iter()
+            .map(|r| (r.fell() && r.time_to_goal.is_some()) as u8 as f64),
+    )
 }
 
 fn fall_rate(results: &[TrialResult]) -> f64 {
@@ -125,17 +139,14 @@ impl Summary {
             fall_rate: fall_rate(results),
             falls_by_cause: falls_by_cause(results),
             time_to_fall_s: median(results.iter().filter_map(|r| r.time_to_fall)),
-            fell_after_arrival: mean(
-                results
-                    .iter()
-                    .map(|r| (r.fell() && r.time_to_goal.is_some()) as u8 as f64),
-            ),
+            fell_after_arrival: fell_after_arrival(results),
             infeasible,
             wall_s,
             per_kind: kinds
                 .iter()
                 .map(|(k, r)| (*k, KindFigures::new(r)))
                 .collect(),
+            trial_results: results.to_vec(),
         }
     }
 }
@@ -176,16 +187,16 @@ pub fn level_table(s: &Summary) -> String {
     out
 }
 
-/// A row per terrain kind of the layouts and one for all: trials, SR (%), SPL, falls (%) and
-/// falls by cause (% of the row's trials); empty where the trials carry no kind (wheels).
+/// A row per terrain kind of the layouts and one for all: trials, SR (%), SPL, falls (%), the
+/// falls after reaching the goal, and falls by cause (% of the row's trials); empty where the trials carry no kind (wheels).
 pub fn kind_table(s: &Summary) -> String {
     if s.per_kind.is_empty() {
         return String::new();
     }
     let mut out = format!("{} on {}, per terrain kind\n", s.policy, s.robot);
     out += &format!(
-        "{:<16} {:>6} {:>6} {:>6} {:>7}",
-        "kind", "trials", "SR %", "SPL", "falls %"
+        "{:<16} {:>6} {:>6} {:>6} {:>7} {:>8}",
+        "kind", "trials", "SR %", "SPL", "falls %", "at goal"
     );
     for c in Fall::ALL {
         out += &format!(" {:>8}", c.name());
@@ -198,14 +209,16 @@ pub fn kind_table(s: &Summary) -> String {
         spl: s.spl,
         fall_rate: s.fall_rate,
         falls_by_cause: s.falls_by_cause.clone(),
+        fell_after_arrival: s.fell_after_arrival,
     };
     for (kind, k) in rows.chain([("all", &all)]) {
         out += &format!(
-            "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1}",
+            "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1} {:>8.1}",
             k.trials,
             100.0 * k.sr,
             k.spl,
-            100.0 * k.fall_rate
+            100.0 * k.fall_rate,
+            100.0 * k.fell_after_arrival
         );
         for c in Fall::ALL {
             out += &format!(" {:>8.1}", 100.0 * k.falls_by_cause[&c]);

@@ -4,6 +4,7 @@
 //! `only_positive`), and the terrain curriculum by distance walked against the distance the
 //! commands asked for (`CommandedPose`).
 
+use super::curriculum::uniform_level;
 use crate::config::{CommandConfig, LocoCurriculumConfig, LocoRewardConfig};
 use crate::embodiment::{uniform, JOINTS, LEGS};
 use rand::Rng;
@@ -237,7 +238,8 @@ impl CommandedPose {
 /// legged_gym's `_update_terrain_curriculum`: the level after an episode on `level` of `rows`
 /// in which the body walked `walked` m from its start, its commands asked for `commanded` m
 /// (`CommandedPose`), on a subfield of half-size `half`. Past the last level it goes to a
-/// random one.
+/// random one; a `uniform_share` of the episodes draw a random one instead of the rule
+/// (`task::curriculum::uniform_level`).
 pub fn next_level(
     cfg: &LocoCurriculumConfig,
     (level, rows): (usize, usize),
@@ -246,7 +248,9 @@ pub fn next_level(
     half: f32,
     rng: &mut impl Rng,
 ) -> usize {
-    if walked > cfg.promote * half {
+    if let Some(level) = uniform_level(cfg.uniform_share, rows, rng) {
+        level
+    } else if walked > cfg.promote * half {
         if level + 1 < rows {
             level + 1
         } else {
@@ -453,6 +457,7 @@ mod tests {
             demote: 0.5,
             size_reference: None,
             fixed_columns: false,
+            uniform_share: 0.0,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         use rand::SeedableRng;
@@ -460,6 +465,14 @@ mod tests {
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 10.0, 5.0, &mut rng), 2);
         assert_eq!(next_level(&cfg, (3, 10), 4.0, 6.0, 5.0, &mut rng), 3);
         assert!(next_level(&cfg, (9, 10), 6.0, 10.0, 5.0, &mut rng) < 10);
+        let uniform = LocoCurriculumConfig {
+            uniform_share: 1.0,
+            ..cfg
+        };
+        let drawn: Vec<usize> = (0..200)
+            .map(|_| next_level(&uniform, (3, 10), 0.0, 10.0, 5.0, &mut rng))
+            .collect();
+        assert!(drawn.contains(&0) && drawn.contains(&9), "{drawn:?}");
     }
 
     /// Without a reference every body walks its level's row; with one, a body half as tall
@@ -471,6 +484,7 @@ mod tests {
             demote: 0.5,
             size_reference: None,
             fixed_columns: false,
+            uniform_share: 0.0,
         };
         assert_eq!(terrain_row(&cfg, 6, 10, 0.15), 6);
         assert_eq!(terrain_row(&cfg, 12, 10, 0.3), 9);
@@ -492,6 +506,7 @@ mod tests {
             demote: 0.5,
             size_reference: None,
             fixed_columns: true,
+            uniform_share: 0.0,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
         let mut per_column = [0; 10];
