@@ -188,7 +188,8 @@ pub fn level_table(s: &Summary) -> String {
 }
 
 /// A row per terrain kind of the layouts and one for all: trials, SR (%), SPL, falls (%), the
-/// falls after reaching the goal, and falls by cause (% of the row's trials); empty where the trials carry no kind (wheels).
+/// falls after reaching the goal, and falls by cause (% of the row's trials); empty where the
+/// trials carry no kind (wheels).
 pub fn kind_table(s: &Summary) -> String {
     if s.per_kind.is_empty() {
         return String::new();
@@ -203,14 +204,7 @@ pub fn kind_table(s: &Summary) -> String {
     }
     out += "\n";
     let rows = s.per_kind.iter().map(|(kind, k)| (*kind, k));
-    let all = KindFigures {
-        trials: s.trials,
-        sr: s.sr,
-        spl: s.spl,
-        fall_rate: s.fall_rate,
-        falls_by_cause: s.falls_by_cause.clone(),
-        fell_after_arrival: s.fell_after_arrival,
-    };
+    let all = KindFigures::new(&s.trial_results);
     for (kind, k) in rows.chain([("all", &all)]) {
         out += &format!(
             "{kind:<16} {:>6} {:>6.1} {:>6.3} {:>7.1} {:>8.1}",
