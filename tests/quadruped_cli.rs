@@ -93,6 +93,39 @@ fn a_bad_quadruped_config_names_its_file_and_key() {
     one_line_error(&err, &[path.to_str().unwrap(), "small.kp = 0.0", "0.1"]);
 }
 
+/// The knees' margin divides their clearance, so a zero margin is refused by its key.
+#[test]
+fn a_zero_knee_margin_is_refused_by_its_key() {
+    let shipped = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/quad_loco_small.toml"
+    ))
+    .unwrap();
+    let bad = shipped.replacen(
+        "\n[curriculum]",
+        "\n[reward.knee_clearance]\nweight = -2.0\nheight = 0.0\n\n[curriculum]",
+        1,
+    );
+    assert_ne!(bad, shipped);
+    let path = scratch("knee.toml");
+    std::fs::write(&path, bad).unwrap();
+    let out = scratch("knee_run");
+    let (code, _, err) = xnav(&[
+        "train-expert",
+        "--config",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--iterations",
+        "1",
+        "--num-envs",
+        "2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    one_line_error(&err, &["reward.knee_clearance.height = 0.0", "0.01"]);
+    assert!(!out.join("checkpoints").exists());
+}
+
 #[test]
 fn robots_lists_the_named_quadrupeds() {
     let (code, out, err) = xnav(&["robots"]);

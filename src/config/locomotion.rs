@@ -115,14 +115,18 @@ pub struct LocoRewardConfig {
     /// Swing-foot clearance (`task::locomotion::feet_clearance`); off when the table is
     /// absent, as in the policies trained before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub feet_clearance: Option<FeetClearanceConfig>,
+    pub feet_clearance: Option<ClearanceConfig>,
+    /// Knee clearance (`task::locomotion::knee_clearance`); off when the table is absent, as
+    /// in the policies trained before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub knee_clearance: Option<ClearanceConfig>,
 }
 
-/// Walk These Ways' swing-height tracking: each swinging foot is asked to rise along the gait
-/// clock to `height` × the body's standing height over the ground under it.
+/// A clearance term's weight and its height, a share of the body's standing height: the
+/// swinging feet's target (Walk These Ways' swing-height tracking), or the knees' margin.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
-pub struct FeetClearanceConfig {
+pub struct ClearanceConfig {
     pub weight: f32,
     pub height: f32,
 }
@@ -196,9 +200,15 @@ impl Validate for LocoConfig {
             c.within(key, w, -1000.0, 0.0);
         }
         c.within("reward.soft_limit", r.soft_limit, 0.1, 1.0);
-        if let Some(f) = &r.feet_clearance {
-            c.within("reward.feet_clearance.weight", f.weight, -1000.0, 0.0);
-            c.within("reward.feet_clearance.height", f.height, 0.0, 1.0);
+        // The knees' margin divides their clearance: never zero.
+        for (name, term, lowest) in [
+            ("feet_clearance", &r.feet_clearance, 0.0),
+            ("knee_clearance", &r.knee_clearance, 0.01),
+        ] {
+            if let Some(f) = term {
+                c.within(&format!("reward.{name}.weight"), f.weight, -1000.0, 0.0);
+                c.within(&format!("reward.{name}.height"), f.height, lowest, 1.0);
+            }
         }
         c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
         c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);

@@ -665,19 +665,14 @@ impl Slot {
         let p = self.sim.base_pose().translation;
         let blew_up = self.sim.blown_up(raster.height_at(p.x, p.y));
         let up = (self.sim.base_pose().rotation * Vector::Z).z;
-        let knees = (0..LEGS)
-            .filter(|&leg| {
-                let k = self.sim.knee_position(leg);
-                k.z - raster.height_at(k.x, k.y) < self.body.foot_radius
-            })
-            .count();
+        let knees = self.knee_clearance(raster);
         let fall = if blew_up {
             None
         } else if up < FALLEN_UP_Z {
             Some(Fall::Tilted)
         } else if self.base_touches(raster) {
             Some(Fall::Base)
-        } else if knees > 0 {
+        } else if knees.iter().any(|&c| c < 0.0) {
             Some(Fall::Knee)
         } else {
             None
@@ -720,7 +715,7 @@ impl Slot {
         ctx: &Context,
         task: &LocoConfig,
         action_last: [f32; JOINTS],
-        knees: usize,
+        knees: [f32; LEGS],
         info: &mut QuadStepInfo,
     ) {
         let raster = &ctx.grid.fields[self.field].raster;
@@ -762,7 +757,7 @@ impl Slot {
         task: &LocoConfig,
         nav: &QuadNavConfig,
         action_last: [f32; JOINTS],
-        knees: usize,
+        knees: [f32; LEGS],
         info: &mut QuadStepInfo,
     ) {
         let raster = &ctx.grid.fields[self.field].raster;
@@ -827,6 +822,15 @@ impl Slot {
         })
     }
 
+    /// Each knee's height over the ground beneath it less the foot radius, m: below zero the
+    /// knee is on the ground (FL, FR, RL, RR).
+    fn knee_clearance(&self, raster: &Raster) -> [f32; LEGS] {
+        std::array::from_fn(|leg| {
+            let k = self.sim.knee_position(leg);
+            k.z - raster.height_at(k.x, k.y) - self.body.foot_radius
+        })
+    }
+
     /// Whether a corner of the base's box is at or below the ground under it.
     fn base_touches(&self, raster: &Raster) -> bool {
         self.sim
@@ -843,7 +847,7 @@ impl Slot {
         task: &LocoConfig,
         raster: &Raster,
         action_last: [f32; JOINTS],
-        knees: usize,
+        knees: [f32; LEGS],
     ) -> (f32, f32) {
         let dt = ctx.cfg.env.control_dt;
         let b = &self.body;
@@ -881,7 +885,7 @@ impl Slot {
             limits: b.limits,
             action: self.action,
             action_last,
-            knee_contacts: knees,
+            knee_clearance: knees,
             contact,
             first_contact,
             air_time: air_time.map(|a| a + dt),

@@ -31,8 +31,9 @@ pub struct LocoState {
     /// The action now and one step before.
     pub action: [f32; JOINTS],
     pub action_last: [f32; JOINTS],
-    /// Knees (the thigh's far end) on the ground.
-    pub knee_contacts: usize,
+    /// Per knee (the thigh's far end): its height over the ground under it less the foot
+    /// radius, m; below zero it is on the ground, which is a fall.
+    pub knee_clearance: [f32; LEGS],
     /// Per foot: on the ground now, landing in this step, its time in the air before it did
     /// (s), and whether the gait clock wants it in stance.
     pub contact: [bool; LEGS],
@@ -111,7 +112,21 @@ pub fn action_rate(s: &LocoState) -> f32 {
 
 /// Knees on the ground.
 pub fn collision(s: &LocoState) -> f32 {
-    s.knee_contacts as f32
+    s.knee_clearance.iter().filter(|&&c| c < 0.0).count() as f32
+}
+
+/// Σ clamp(1 − c / m, 0, 1)² over the knees, c each knee's clearance and m = `height` × the
+/// standing height: zero while every knee is at least m over the ground beneath it, rising to
+/// one per knee as it comes down onto a tread or a block, where it would fell the body. A
+/// dense lead-in to the knee fall, which the termination alone marks only when it happens
+/// (legged_gym penalises thigh and calf contacts, `penalize_contacts_on`, where rigid
+/// links push back; here the legs pass through the ground but for the feet).
+pub fn knee_clearance(s: &LocoState, height: f32) -> f32 {
+    let m = height * s.height_target;
+    s.knee_clearance
+        .iter()
+        .map(|&c| square((1.0 - c / m).clamp(0.0, 1.0)))
+        .sum()
 }
 
 /// Σ (t_air − t_swing) over the feet landing now, while the command moves the body:
@@ -181,7 +196,10 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
         + w.gait * gait(s, zero_below)
         + w.feet_clearance
             .as_ref()
-            .map_or(0.0, |f| f.weight * feet_clearance(s, zero_below, f.height));
+            .map_or(0.0, |f| f.weight * feet_clearance(s, zero_below, f.height))
+        + w.knee_clearance
+            .as_ref()
+            .map_or(0.0, |k| k.weight * knee_clearance(s, k.height));
     let r = sum * s.dt;
     (if w.only_positive { r.max(0.0) } else { r }, lin)
 }
@@ -313,6 +331,7 @@ mod tests {
             height_target: 0.3,
             limits: [[-1.0, 1.0]; JOINTS],
             contact: [true; LEGS],
+            knee_clearance: [0.15; LEGS],
             dt: 0.02,
             ..LocoState::default()
         }
@@ -386,7 +405,7 @@ mod tests {
         m.qd[5] = 0.1;
         m.action[7] = 0.5;
         m.q[0] = 0.95;
-        m.knee_contacts = 2;
+        m.knee_clearance = [-0.01, 0.1, -0.001, 0.1];
         assert!((lin_vel_z(&m) - 0.25).abs() < 1e-6);
         assert!((ang_vel_xy(&m) - 0.25).abs() < 1e-6);
         assert!((orientation(&m) - 0.36).abs() < 1e-6);
@@ -434,6 +453,20 @@ mod tests {
         assert_eq!(feet_clearance(&s, 0.2, 0.2), 0.0);
     }
 
+    /// Knees a standing-height margin over the ground cost nothing; one half-way down costs a
+    /// quarter, one on the ground one, one below it no more.
+    #[test]
+    fn knee_clearance_rises_as_a_knee_comes_down() {
+        let mut s = standing();
+        s.knee_clearance = [0.06, 0.2, 0.0, 0.03];
+        let want = 1.0 + 0.25;
+        assert!((knee_clearance(&s, 0.2) - want).abs() < 1e-6);
+        s.knee_clearance[2] = -0.05;
+        assert!((knee_clearance(&s, 0.2) - want).abs() < 1e-6);
+        s.knee_clearance = [0.15; LEGS];
+        assert_eq!(knee_clearance(&s, 0.2), 0.0);
+    }
+
     /// The shipped weights pay a body tracking its command while standing level, and clip a
     /// falling, flailing one at zero.
     #[test]
@@ -446,7 +479,7 @@ mod tests {
         assert!(r > 0.0 && lin == 1.0);
         s.lin_vel = [-1.0, 1.0, 2.0];
         s.ang_vel = [5.0, 5.0, 0.0];
-        s.knee_contacts = 4;
+        s.knee_clearance = [-0.01; LEGS];
         assert_eq!(reward(&w, 0.2, &s).0, 0.0);
     }
 
