@@ -157,3 +157,37 @@ fn quad_expert_runs_the_shipped_expert_of_each_size_class() {
     assert!(out.contains("quad-expert on anymal_b: 2 trials"), "{out}");
     assert!(out.contains("per terrain kind"), "{out}");
 }
+
+/// Random bodies of a class come with both leg layouts on both halves of the protocol
+/// (obstacle fields and hard terrains), and each trial names its body's layout, mass and
+/// standing height. (Alternated by the trial's parity, the layouts met one half each: the
+/// protocol's layouts alternate the same way.)
+#[test]
+fn random_bodies_meet_every_kind_of_layout_with_both_leg_layouts() {
+    let json = scratch("random.json");
+    let (code, _, err) = xnav(&[
+        "eval",
+        "--robot",
+        "random-quadruped-small",
+        "--policy",
+        "quad-expert",
+        "--trials",
+        "24",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let trials = report["results"][0]["trial_results"].as_array().unwrap();
+    assert_eq!(trials.len(), 24);
+    let mut met = std::collections::BTreeSet::new();
+    for t in trials {
+        let mass = t["mass"].as_f64().unwrap();
+        assert!((3.0..=30.0).contains(&mass), "{t}");
+        assert!(t["standing_height"].as_f64().unwrap() > 0.05, "{t}");
+        let obstacles = t["kind"] == "rough_obstacles";
+        met.insert((t["legs"].as_str().unwrap().to_string(), obstacles));
+    }
+    assert_eq!(met.len(), 4, "{met:?}");
+}

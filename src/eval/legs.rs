@@ -277,7 +277,9 @@ fn draw_trials(
                     SizeClass::Small => &sim.small,
                     SizeClass::Large => &sim.large,
                 };
-                let layout = [LegLayout::Fe, LegLayout::Febk][t % 2];
+                // Drawn, not alternated by the trial's parity: the layouts' kinds alternate
+                // too (obstacle field, hard terrain), and every FEBK body met hard terrain.
+                let layout = [LegLayout::Fe, LegLayout::Febk][rng.random_range(0..2)];
                 Arc::new(loop {
                     if let Ok(b) = sample_quadruped(ranges, layout, &mut rng) {
                         break b;
@@ -306,6 +308,7 @@ fn draw_trials(
         };
         let yaw = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
         let v_ref = uniform(&mut rng, task.ref_speed).min(limits.0);
+        let (legs, mass, standing_height) = (body.layout, body.mass(), body.standing_height());
         d.starts.push(QuadStart {
             body,
             field: layout,
@@ -322,6 +325,9 @@ fn draw_trials(
                 layout,
                 level: field.level,
                 kind: Some(field.kind),
+                legs: Some(legs),
+                mass: Some(mass),
+                standing_height: Some(standing_height),
                 geodesic,
                 ..TrialResult::default()
             },

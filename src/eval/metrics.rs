@@ -4,6 +4,7 @@
 
 use super::failure::TrialClass;
 use crate::config::TerrainKind;
+use crate::embodiment::LegLayout;
 use crate::task::Fall;
 use serde::Serialize;
 
@@ -15,6 +16,11 @@ pub struct TrialResult {
     pub level: usize,
     /// The layout's terrain kind (the quadrupeds' trials; none on wheels).
     pub kind: Option<TerrainKind>,
+    /// The quadruped's leg layout, mass, kg, and standing height, m (none on wheels): on
+    /// random bodies, which body of the class walked the trial.
+    pub legs: Option<LegLayout>,
+    pub mass: Option<f32>,
+    pub standing_height: Option<f32>,
     pub success: bool,
     /// Geodesic shortest path ℓ and the path driven p, m.
     pub geodesic: f32,
