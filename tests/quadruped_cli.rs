@@ -161,7 +161,7 @@ fn quad_expert_runs_the_shipped_expert_of_each_size_class() {
 /// Random bodies of a class come with both leg layouts on both halves of the protocol
 /// (obstacle fields and hard terrains), and each trial names its body's layout, mass and
 /// standing height. (Alternated by the trial's parity, the layouts met one half each: the
-/// protocol's layouts alternate the same way.)
+/// protocol's layouts alternate the same way.) Its reference speed is within the gait's.
 #[test]
 fn random_bodies_meet_every_kind_of_layout_with_both_leg_layouts() {
     let json = scratch("random.json");
@@ -186,6 +186,8 @@ fn random_bodies_meet_every_kind_of_layout_with_both_leg_layouts() {
         let mass = t["mass"].as_f64().unwrap();
         assert!((3.0..=30.0).contains(&mass), "{t}");
         assert!(t["standing_height"].as_f64().unwrap() > 0.05, "{t}");
+        let v_ref = t["v_ref"].as_f64().unwrap();
+        assert!((0.3..=1.0).contains(&v_ref), "{t}");
         let obstacles = t["kind"] == "rough_obstacles";
         met.insert((t["legs"].as_str().unwrap().to_string(), obstacles));
     }

@@ -328,6 +328,7 @@ fn draw_trials(
                 legs: Some(legs),
                 mass: Some(mass),
                 standing_height: Some(standing_height),
+                v_ref,
                 geodesic,
                 ..TrialResult::default()
             },

@@ -21,6 +21,8 @@ pub struct TrialResult {
     pub legs: Option<LegLayout>,
     pub mass: Option<f32>,
     pub standing_height: Option<f32>,
+    /// The trial's reference speed, m/s.
+    pub v_ref: f32,
     pub success: bool,
     /// Geodesic shortest path ℓ and the path driven p, m.
     pub geodesic: f32,

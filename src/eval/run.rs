@@ -132,6 +132,7 @@ pub fn run(
                     trial: t.stream as usize,
                     layout: t.subfield,
                     level: field.level,
+                    v_ref: t.episode.v_ref,
                     geodesic,
                     ..TrialResult::default()
                 },
