@@ -183,13 +183,14 @@ fn random_bodies_meet_every_kind_of_layout_with_both_leg_layouts() {
     assert_eq!(trials.len(), 24);
     let mut met = std::collections::BTreeSet::new();
     for t in trials {
-        let mass = t["mass"].as_f64().unwrap();
+        let body = &t["body"];
+        let mass = body["mass"].as_f64().unwrap();
         assert!((3.0..=30.0).contains(&mass), "{t}");
-        assert!(t["standing_height"].as_f64().unwrap() > 0.05, "{t}");
+        assert!(body["standing_height"].as_f64().unwrap() > 0.05, "{t}");
         let v_ref = t["v_ref"].as_f64().unwrap();
         assert!((0.3..=1.0).contains(&v_ref), "{t}");
         let obstacles = t["kind"] == "rough_obstacles";
-        met.insert((t["legs"].as_str().unwrap().to_string(), obstacles));
+        met.insert((body["legs"].as_str().unwrap().to_string(), obstacles));
     }
     assert_eq!(met.len(), 4, "{met:?}");
 }

@@ -13,7 +13,7 @@
 //! blocks and rough ground, which the size classes are trained to walk over, do not.
 
 use super::geodesic::FreeMap;
-use super::metrics::TrialResult;
+use super::metrics::{TrialBody, TrialResult};
 use super::plot::{Layouts, PathPlot};
 use super::protocol::Protocol;
 use super::report::Summary;
@@ -308,7 +308,11 @@ fn draw_trials(
         };
         let yaw = rng.random_range(-std::f32::consts::PI..std::f32::consts::PI);
         let v_ref = uniform(&mut rng, task.ref_speed).min(limits.0);
-        let (legs, mass, standing_height) = (body.layout, body.mass(), body.standing_height());
+        let figures = TrialBody {
+            legs: body.layout,
+            mass: body.mass(),
+            standing_height: body.standing_height(),
+        };
         d.starts.push(QuadStart {
             body,
             field: layout,
@@ -325,9 +329,7 @@ fn draw_trials(
                 layout,
                 level: field.level,
                 kind: Some(field.kind),
-                legs: Some(legs),
-                mass: Some(mass),
-                standing_height: Some(standing_height),
+                body: Some(figures),
                 v_ref,
                 geodesic,
                 ..TrialResult::default()

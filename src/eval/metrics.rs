@@ -16,11 +16,9 @@ pub struct TrialResult {
     pub level: usize,
     /// The layout's terrain kind (the quadrupeds' trials; none on wheels).
     pub kind: Option<TerrainKind>,
-    /// The quadruped's leg layout, mass, kg, and standing height, m (none on wheels): on
-    /// random bodies, which body of the class walked the trial.
-    pub legs: Option<LegLayout>,
-    pub mass: Option<f32>,
-    pub standing_height: Option<f32>,
+    /// The quadruped that walked the trial (none on wheels): on random bodies, which body of
+    /// the class it was.
+    pub body: Option<TrialBody>,
     /// The trial's reference speed, m/s.
     pub v_ref: f32,
     pub success: bool,
@@ -43,6 +41,15 @@ pub struct TrialResult {
     pub steps: u32,
     /// Why it ended as it did (`failure`).
     pub class: TrialClass,
+}
+
+/// A quadruped trial's body, as its trial reports it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TrialBody {
+    pub legs: LegLayout,
+    /// Total mass, kg, and standing height, m.
+    pub mass: f32,
+    pub standing_height: f32,
 }
 
 impl TrialResult {

@@ -16,7 +16,7 @@ pub mod tracking;
 pub use failure::TrialClass;
 pub use geodesic::FreeMap;
 pub use legs::{evaluate_legs, LegPolicy, LegRobot};
-pub use metrics::{spl, success_rate, TrialResult};
+pub use metrics::{spl, success_rate, TrialBody, TrialResult};
 pub use oracle::Oracle;
 pub use plot::{Layouts, PathPlot};
 pub use protocol::{CameraChoice, Protocol, RobotChoice, LAYOUTS, MAX_STEPS};
