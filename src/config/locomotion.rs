@@ -115,7 +115,7 @@ pub struct LocoRewardConfig {
     /// Swing-foot clearance (`task::locomotion::feet_clearance`); off when the table is
     /// absent, as in the policies trained before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub feet_clearance: Option<ClearanceConfig>,
+    pub feet_clearance: Option<FeetClearanceConfig>,
     /// Knee clearance (`task::locomotion::knee_clearance`); off when the table is absent, as
     /// in the policies trained before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -123,12 +123,29 @@ pub struct LocoRewardConfig {
 }
 
 /// A clearance term's weight and its height, a share of the body's standing height: the
-/// swinging feet's target (Walk These Ways' swing-height tracking), or the knees' margin.
+/// knees' margin.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClearanceConfig {
     pub weight: f32,
     pub height: f32,
+}
+
+/// The swinging feet's target (Walk These Ways' swing-height tracking): its weight, its height
+/// as a share of the body's standing height, whether a foot above the target is let be
+/// (`at_least`, a floor the clock raises) instead of pulled down to it, and how far around
+/// the foot the ground it must clear is read (`reach`, m: the highest cell within it, so that
+/// a swinging foot rises before a riser rather than over it). Absent, both keys are those of
+/// Walk These Ways and of the policies trained before them: tracking, the ground beneath.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeetClearanceConfig {
+    pub weight: f32,
+    pub height: f32,
+    #[serde(default)]
+    pub at_least: bool,
+    #[serde(default)]
+    pub reach: f32,
 }
 
 /// legged_gym's terrain curriculum: at an episode's end a body that walked farther than
@@ -201,14 +218,19 @@ impl Validate for LocoConfig {
         }
         c.within("reward.soft_limit", r.soft_limit, 0.1, 1.0);
         // The knees' margin divides their clearance: never zero.
+        let feet = r.feet_clearance.as_ref().map(|f| (f.weight, f.height));
+        let knees = r.knee_clearance.as_ref().map(|k| (k.weight, k.height));
         for (name, term, lowest) in [
-            ("feet_clearance", &r.feet_clearance, 0.0),
-            ("knee_clearance", &r.knee_clearance, 0.01),
+            ("feet_clearance", feet, 0.0),
+            ("knee_clearance", knees, 0.01),
         ] {
-            if let Some(f) = term {
-                c.within(&format!("reward.{name}.weight"), f.weight, -1000.0, 0.0);
-                c.within(&format!("reward.{name}.height"), f.height, lowest, 1.0);
+            if let Some((weight, height)) = term {
+                c.within(&format!("reward.{name}.weight"), weight, -1000.0, 0.0);
+                c.within(&format!("reward.{name}.height"), height, lowest, 1.0);
             }
+        }
+        if let Some(f) = &r.feet_clearance {
+            c.within("reward.feet_clearance.reach", f.reach, 0.0, 0.5);
         }
         c.within("curriculum.promote", self.curriculum.promote, 0.0, 10.0);
         c.within("curriculum.demote", self.curriculum.demote, 0.0, 10.0);

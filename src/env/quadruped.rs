@@ -857,6 +857,11 @@ impl Slot {
         let js = self.sim.joint_state();
         let foot_clearance = self.foot_clearance(raster);
         let contact = foot_clearance.map(|c| c < CONTACT_SLACK);
+        let reach = task.reward.feet_clearance.as_ref().map_or(0.0, |f| f.reach);
+        let swing_clearance = std::array::from_fn(|leg| {
+            let f = self.sim.foot_position(leg);
+            f.z - raster.highest_within(f.x, f.y, reach) - b.foot_radius
+        });
         let clock: [f32; LEGS] = std::array::from_fn(|leg| self.clock(leg));
         let mut first_contact = [false; LEGS];
         let air_time = self.air_time;
@@ -893,6 +898,7 @@ impl Slot {
             swing_s: 0.5 / self.frequency,
             foot_clearance,
             swing: clock.map(|c| c.max(0.0)),
+            swing_clearance,
             dt,
         };
         self.qd_last = js.qd;

@@ -46,6 +46,9 @@ pub struct LocoState {
     /// swing phase, max(0, sin 2π(φ + offset)): 0 in stance, rising to 1 mid-swing.
     pub foot_clearance: [f32; LEGS],
     pub swing: [f32; LEGS],
+    /// Per foot: its lowest point's height over the highest ground within the swing-height
+    /// term's reach (`FeetClearanceConfig::reach`), m; the foot's clearance at reach 0.
+    pub swing_clearance: [f32; LEGS],
     pub dt: f32,
 }
 
@@ -165,16 +168,22 @@ pub fn gait(s: &LocoState, zero_below: f32) -> f32 {
 }
 
 /// Σ swing · (clearance − h · swing)² over the feet while the command moves the body, with
-/// h = `height` × the standing height: each swinging foot follows the clock up to h and back
+/// h = `height` × the standing height and the clearance over the highest ground within the
+/// term's reach (`swing_clearance`): each swinging foot follows the clock up to h and back
 /// (Walk These Ways' `_reward_feet_clearance_cmd_linear`, its target a share of the body's
-/// height here so that one value fits every body of a class).
-pub fn feet_clearance(s: &LocoState, zero_below: f32, height: f32) -> f32 {
+/// height here so that one value fits every body of a class). With `at_least` only a foot
+/// below the clock's height counts, so that one may rise higher, over a riser taller than h.
+pub fn feet_clearance(s: &LocoState, zero_below: f32, height: f32, at_least: bool) -> f32 {
     if !moving(s, zero_below) {
         return 0.0;
     }
     let h = height * s.height_target;
     (0..LEGS)
-        .map(|f| s.swing[f] * square(s.foot_clearance[f] - h * s.swing[f]))
+        .map(|f| {
+            let above = s.swing_clearance[f] - h * s.swing[f];
+            let err = if at_least { above.min(0.0) } else { above };
+            s.swing[f] * square(err)
+        })
         .sum()
 }
 
@@ -196,7 +205,9 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
         + w.gait * gait(s, zero_below)
         + w.feet_clearance
             .as_ref()
-            .map_or(0.0, |f| f.weight * feet_clearance(s, zero_below, f.height))
+            .map_or(0.0, |f| {
+                f.weight * feet_clearance(s, zero_below, f.height, f.at_least)
+            })
         + w.knee_clearance
             .as_ref()
             .map_or(0.0, |k| k.weight * knee_clearance(s, k.height));
@@ -444,13 +455,25 @@ mod tests {
         let mut s = standing();
         s.command = [0.5, 0.0, 0.0];
         s.swing = [1.0, 0.0, 0.0, 0.5];
-        s.foot_clearance = [0.06, 0.0, 0.0, 0.03];
-        assert!(feet_clearance(&s, 0.2, 0.2).abs() < 1e-9);
-        s.foot_clearance = [0.0; LEGS];
+        s.swing_clearance = [0.06, 0.0, 0.0, 0.03];
+        assert!(feet_clearance(&s, 0.2, 0.2, false).abs() < 1e-9);
+        s.swing_clearance = [0.0; LEGS];
         let want = 1.0 * 0.06f32.powi(2) + 0.5 * 0.03f32.powi(2);
-        assert!((feet_clearance(&s, 0.2, 0.2) - want).abs() < 1e-7);
+        assert!((feet_clearance(&s, 0.2, 0.2, false) - want).abs() < 1e-7);
+        assert!((feet_clearance(&s, 0.2, 0.2, true) - want).abs() < 1e-7);
         s.command = [0.0; 3];
-        assert_eq!(feet_clearance(&s, 0.2, 0.2), 0.0);
+        assert_eq!(feet_clearance(&s, 0.2, 0.2, false), 0.0);
+    }
+
+    /// Tracking pulls a foot lifted over the clock's height back down; `at_least` lets it be.
+    #[test]
+    fn a_floor_lets_a_foot_rise_over_the_clock() {
+        let mut s = standing();
+        s.command = [0.5, 0.0, 0.0];
+        s.swing = [1.0, 0.0, 0.0, 0.5];
+        s.swing_clearance = [0.16, 0.0, 0.0, 0.03];
+        assert!((feet_clearance(&s, 0.2, 0.2, false) - 0.1f32.powi(2)).abs() < 1e-7);
+        assert!(feet_clearance(&s, 0.2, 0.2, true) < 1e-12);
     }
 
     /// Knees a standing-height margin over the ground cost nothing; one half-way down costs a

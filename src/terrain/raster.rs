@@ -106,6 +106,20 @@ impl Raster {
     pub fn height_at(&self, x: f32, y: f32) -> f32 {
         self.cell_of(x, y).map_or(0.0, |c| self.height[c])
     }
+
+    /// The highest of the cells whose centres lie within `reach` of `(x, y)` along each axis
+    /// (a square of them), and the cell holding `(x, y)` itself.
+    pub fn highest_within(&self, x: f32, y: f32, reach: f32) -> f32 {
+        let k = (reach / self.cell).round() as i32;
+        let mut top = self.height_at(x, y);
+        for j in -k..=k {
+            for i in -k..=k {
+                let h = self.height_at(x + i as f32 * self.cell, y + j as f32 * self.cell);
+                top = top.max(h);
+            }
+        }
+        top
+    }
 }
 
 /// The cell holding `(x, y)` on a square grid of `n × n` cells of edge `cell` (row-major, x
@@ -142,5 +156,22 @@ mod tests {
         assert_eq!(at(5.2, 5.1), 0.0);
         // From the cell centred at 6.525 to the box's last cell, centred at 5.475: 21 cells.
         assert!((at(6.5, 5.0) - 1.05).abs() < 1e-5, "{}", at(6.5, 5.0));
+    }
+
+    /// A foot 8 cm short of a box's edge sees its top within a 10 cm reach, not within 5 cm.
+    #[test]
+    fn the_highest_ground_within_reach_sees_a_step_ahead() {
+        let b = Obstacle {
+            shape: ObstacleShape::Box { hx: 0.5, hy: 0.5 },
+            x: 5.0,
+            y: 5.0,
+            yaw: 0.0,
+            height: 0.15,
+        };
+        let r = Raster::build(&[b], 10.0, 0.05, 0.05);
+        assert_eq!(r.highest_within(4.42, 5.0, 0.0), 0.0);
+        assert_eq!(r.highest_within(4.42, 5.0, 0.05), 0.0);
+        assert_eq!(r.highest_within(4.42, 5.0, 0.1), 0.15);
+        assert_eq!(r.highest_within(5.0, 5.0, 0.1), 0.15);
     }
 }
