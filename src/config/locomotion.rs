@@ -217,9 +217,9 @@ impl Validate for LocoConfig {
             c.within(key, w, -1000.0, 0.0);
         }
         c.within("reward.soft_limit", r.soft_limit, 0.1, 1.0);
-        // The knees' margin divides their clearance: never zero.
         let feet = r.feet_clearance.as_ref().map(|f| (f.weight, f.height));
         let knees = r.knee_clearance.as_ref().map(|k| (k.weight, k.height));
+        // The knees' margin divides their clearance: never zero.
         for (name, term, lowest) in [
             ("feet_clearance", feet, 0.0),
             ("knee_clearance", knees, 0.01),
