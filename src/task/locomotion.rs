@@ -203,11 +203,9 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
         + w.feet_air_time * feet_air_time(s, zero_below)
         + w.dof_pos_limits * dof_pos_limits(s, w.soft_limit)
         + w.gait * gait(s, zero_below)
-        + w.feet_clearance
-            .as_ref()
-            .map_or(0.0, |f| {
-                f.weight * feet_clearance(s, zero_below, f.height, f.at_least)
-            })
+        + w.feet_clearance.as_ref().map_or(0.0, |f| {
+            f.weight * feet_clearance(s, zero_below, f.height, f.at_least)
+        })
         + w.knee_clearance
             .as_ref()
             .map_or(0.0, |k| k.weight * knee_clearance(s, k.height));
