@@ -433,7 +433,7 @@ impl QuadrupedEnv {
     /// foot within `CONTACT_SLACK` is in contact.
     pub fn foot_clearance(&self, i: usize) -> [f32; LEGS] {
         let s = &self.slots[i];
-        s.foot_clearance(&self.ctx.grid.fields[s.field].raster)
+        s.foot_clearance(&self.ctx.grid.fields[s.field].raster, 0.0)
     }
 
     pub fn grid(&self) -> &HardGrid {
@@ -814,11 +814,12 @@ impl Slot {
             })
     }
 
-    /// Each foot sphere's height over the ground beneath it, m (FL, FR, RL, RR).
-    fn foot_clearance(&self, raster: &Raster) -> [f32; LEGS] {
+    /// Each foot sphere's height over the highest ground within `reach` of it (at 0, the
+    /// ground beneath it), m (FL, FR, RL, RR).
+    fn foot_clearance(&self, raster: &Raster, reach: f32) -> [f32; LEGS] {
         std::array::from_fn(|leg| {
             let f = self.sim.foot_position(leg);
-            f.z - raster.height_at(f.x, f.y) - self.body.foot_radius
+            f.z - raster.highest_within(f.x, f.y, reach) - self.body.foot_radius
         })
     }
 
@@ -855,13 +856,14 @@ impl Slot {
         let inv = pose.rotation.inverse();
         let (v, w) = self.sim.base_velocity();
         let js = self.sim.joint_state();
-        let foot_clearance = self.foot_clearance(raster);
+        let foot_clearance = self.foot_clearance(raster, 0.0);
         let contact = foot_clearance.map(|c| c < CONTACT_SLACK);
         let reach = task.reward.feet_clearance.as_ref().map_or(0.0, |f| f.reach);
-        let swing_clearance = std::array::from_fn(|leg| {
-            let f = self.sim.foot_position(leg);
-            f.z - raster.highest_within(f.x, f.y, reach) - b.foot_radius
-        });
+        let swing_clearance = if reach > 0.0 {
+            self.foot_clearance(raster, reach)
+        } else {
+            foot_clearance
+        };
         let clock: [f32; LEGS] = std::array::from_fn(|leg| self.clock(leg));
         let mut first_contact = [false; LEGS];
         let air_time = self.air_time;

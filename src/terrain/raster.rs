@@ -107,18 +107,14 @@ impl Raster {
         self.cell_of(x, y).map_or(0.0, |c| self.height[c])
     }
 
-    /// The highest of the cells whose centres lie within `reach` of `(x, y)` along each axis
-    /// (a square of them), and the cell holding `(x, y)` itself.
+    /// The highest of the cells in the square of `reach` / cell cells (rounded) each side of
+    /// the one holding `(x, y)`; at reach 0, `height_at`.
     pub fn highest_within(&self, x: f32, y: f32, reach: f32) -> f32 {
         let k = (reach / self.cell).round() as i32;
-        let mut top = self.height_at(x, y);
-        for j in -k..=k {
-            for i in -k..=k {
-                let h = self.height_at(x + i as f32 * self.cell, y + j as f32 * self.cell);
-                top = top.max(h);
-            }
-        }
-        top
+        let offsets = || (-k..=k).map(|i| i as f32 * self.cell);
+        offsets()
+            .flat_map(|dy| offsets().map(move |dx| self.height_at(x + dx, y + dy)))
+            .fold(f32::NEG_INFINITY, f32::max)
     }
 }
 
