@@ -8,9 +8,10 @@ use rand::{Rng, SeedableRng};
 use std::sync::Arc;
 use xnav::config::{load, LocoConfig, QuadrupedConfig, SizeClass, TerrainKind, WheelConfig};
 use xnav::embodiment::{named_quadruped, JOINTS};
-use xnav::env::{Bodies, QuadrupedEnv, TrainEnv};
+use xnav::env::{Bodies, QuadStart, QuadrupedEnv, TrainEnv};
 use xnav::rl::runner::{resume_trainer, save_checkpoint, warm_trainer};
 use xnav::rl::Trainer;
+use xnav::task::Fall;
 use xnav::terrain::HardGrid;
 
 /// The shipped small-class locomotion file with a few envs, small terrain and tiny networks.
@@ -133,6 +134,64 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
         }
     }
     assert!(falls > 0, "no fall in 200 steps at the action clip");
+}
+
+/// Knee falls seen in `steps` steps of `env` flailing at the action clip (seeded).
+fn knee_falls(env: &mut QuadrupedEnv, steps: usize) -> usize {
+    let n = env.num_envs();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut falls = 0;
+    for _ in 0..steps {
+        let wild: Vec<f32> = (0..JOINTS * n)
+            .map(|_| rng.random_range(-4.0..4.0))
+            .collect();
+        TrainEnv::step(env, &wild);
+        falls += env
+            .infos()
+            .iter()
+            .filter(|i| i.fall == Some(Fall::Knee))
+            .count();
+    }
+    falls
+}
+
+/// A knee on the ground ends a training episode unless the file's `[termination]` lets it
+/// be, and ends an evaluation's trial whatever the file says.
+#[test]
+fn knees_end_training_episodes_where_the_file_says_and_trials_always() {
+    let mut cfg = tiny_loco();
+    cfg.sim.domain_rand.push_velocity = 0.0;
+    cfg.sim.hard_terrain.kinds = vec![TerrainKind::Flat];
+    let ended = knee_falls(&mut QuadrupedEnv::training(&cfg, false).unwrap(), 300);
+    assert!(
+        ended > 0,
+        "no knee on the ground in 300 steps at the action clip"
+    );
+    cfg.termination.knee = false;
+    assert_eq!(
+        knee_falls(&mut QuadrupedEnv::training(&cfg, false).unwrap(), 300),
+        0
+    );
+
+    let go2 = Arc::new(named_quadruped("go2").unwrap().body);
+    let grid = Arc::new(HardGrid::of_kind(
+        &cfg.sim.terrain,
+        &cfg.sim.hard_terrain,
+        TerrainKind::Flat,
+    ));
+    let c = 0.5 * cfg.sim.terrain.subfield_size;
+    let starts: Vec<QuadStart> = (0..12)
+        .map(|k| QuadStart {
+            body: go2.clone(),
+            field: 0,
+            pose: (c, c, 0.0),
+            stream: k,
+            goal: (c + 2.0, c),
+            v_ref: 0.5,
+        })
+        .collect();
+    let mut trials = QuadrupedEnv::trials(&cfg.sim, grid, &starts, false, Some(&cfg)).unwrap();
+    assert!(knee_falls(&mut trials, 300) > 0, "no trial ended on a knee");
 }
 
 /// A command set on an env is in its observation row, and a walking policy's row tells the

@@ -56,9 +56,29 @@ pub struct LocoConfig {
     pub policy: NetConfig,
     pub ppo: PpoConfig,
     pub train: TrainConfig,
+    /// What ends a training episode besides the base and the tilt; absent, what ends an
+    /// evaluation's trial.
+    #[serde(default)]
+    pub termination: TerminationConfig,
     /// The navigation task, for `expert = "quadruped-navigation"` only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<QuadNavConfig>,
+}
+
+/// Whether a knee on the ground ends a training episode as a fall (default), as it ends an
+/// evaluation's trial whatever the file says; false: it only pays `reward.collision`, as
+/// legged_gym ends its episodes on base contact alone and penalises thigh and calf contacts
+/// (`terminate_after_contacts_on`, `penalize_contacts_on`).
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerminationConfig {
+    pub knee: bool,
+}
+
+impl Default for TerminationConfig {
+    fn default() -> Self {
+        TerminationConfig { knee: true }
+    }
 }
 
 /// A quadruped navigation expert's task (paper §IV-A): goals and reference speeds as for
@@ -112,6 +132,11 @@ pub struct LocoRewardConfig {
     pub soft_limit: f32,
     pub gait: f32,
     pub only_positive: bool,
+    /// Paid on the step a fall ends the episode, after the `only_positive` clip (legged_gym's
+    /// `_reward_termination`; Isaac Lab's navigation task has -400). Absent, as in the
+    /// policies trained before it: 0.
+    #[serde(default)]
+    pub termination: f32,
     /// Swing-foot clearance (`task::locomotion::feet_clearance`); off when the table is
     /// absent, as in the policies trained before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -213,6 +238,7 @@ impl Validate for LocoConfig {
             ("reward.action_rate", r.action_rate),
             ("reward.collision", r.collision),
             ("reward.dof_pos_limits", r.dof_pos_limits),
+            ("reward.termination", r.termination),
         ] {
             c.within(key, w, -1000.0, 0.0);
         }

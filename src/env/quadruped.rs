@@ -18,7 +18,9 @@
 //! the route command, and the promote/demote curriculum of §IV-A5.
 
 use super::{TrainEnv, Transition};
-use crate::config::{LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges};
+use crate::config::{
+    LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges, TerminationConfig,
+};
 use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS, LEGS};
 use crate::error::{Error, Result};
 use crate::eval::FreeMap;
@@ -233,7 +235,12 @@ impl QuadrupedEnv {
             .first()
             .map(|s| s.body.clone())
             .ok_or_else(|| Error::config("--trials", "no trial to run"))?;
-        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task.cloned())?;
+        // A trial ends on the protocol's falls, whatever its policy's training file ended.
+        let task = task.map(|t| LocoConfig {
+            termination: TerminationConfig::default(),
+            ..t.clone()
+        });
+        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task)?;
         env.ctx.auto_reset = false;
         let ctx = &env.ctx;
         env.slots
@@ -666,13 +673,14 @@ impl Slot {
         let blew_up = self.sim.blown_up(raster.height_at(p.x, p.y));
         let up = (self.sim.base_pose().rotation * Vector::Z).z;
         let knees = self.knee_clearance(raster);
+        let knee_ends = ctx.task.as_ref().is_none_or(|t| t.termination.knee);
         let fall = if blew_up {
             None
         } else if up < FALLEN_UP_Z {
             Some(Fall::Tilted)
         } else if self.base_touches(raster) {
             Some(Fall::Base)
-        } else if knees.iter().any(|&c| c < 0.0) {
+        } else if knee_ends && knees.iter().any(|&c| c < 0.0) {
             Some(Fall::Knee)
         } else {
             None
@@ -720,7 +728,7 @@ impl Slot {
     ) {
         let raster = &ctx.grid.fields[self.field].raster;
         if !info.blew_up {
-            let (r, lin) = self.reward(ctx, task, raster, action_last, knees);
+            let (r, lin) = self.reward(ctx, task, raster, action_last, knees, info.fell());
             info.reward = r;
             self.tracking_sum += lin;
         }
@@ -786,7 +794,7 @@ impl Slot {
             };
             let terms = Terms::of(&state, &nav.reward);
             self.nav.goal_share += terms.goal * dt;
-            let (walk, _) = self.reward(ctx, task, raster, action_last, knees);
+            let (walk, _) = self.reward(ctx, task, raster, action_last, knees, info.fell());
             info.reward = terms.reward(&nav.reward, true, dt) + nav.locomotion * walk;
         }
         if info.reset {
@@ -849,6 +857,7 @@ impl Slot {
         raster: &Raster,
         action_last: [f32; JOINTS],
         knees: [f32; LEGS],
+        fell: bool,
     ) -> (f32, f32) {
         let dt = ctx.cfg.env.control_dt;
         let b = &self.body;
@@ -901,6 +910,7 @@ impl Slot {
             foot_clearance,
             swing: clock.map(|c| c.max(0.0)),
             swing_clearance,
+            fell,
             dt,
         };
         self.qd_last = js.qd;

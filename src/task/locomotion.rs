@@ -49,6 +49,8 @@ pub struct LocoState {
     /// Per foot: its lowest point's height over the highest ground within the swing-height
     /// term's reach (`FeetClearanceConfig::reach`), m; the foot's clearance at reach 0.
     pub swing_clearance: [f32; LEGS],
+    /// Whether this step ended the episode by a fall.
+    pub fell: bool,
     pub dt: f32,
 }
 
@@ -187,7 +189,9 @@ pub fn feet_clearance(s: &LocoState, zero_below: f32, height: f32, at_least: boo
         .sum()
 }
 
-/// The step's reward, and its linear tracking kernel (the task score an episode averages).
+/// The step's reward, and its linear tracking kernel (the task score an episode averages):
+/// the terms' weighted sum × dt, clipped at zero where `only_positive`, and the termination
+/// penalty on a fall added after the clip, as legged_gym adds it.
 pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32) {
     let lin = tracking_lin_vel(s, w.tracking_sigma);
     let sum = w.tracking_lin_vel * lin
@@ -210,7 +214,8 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
             .as_ref()
             .map_or(0.0, |k| k.weight * knee_clearance(s, k.height));
     let r = sum * s.dt;
-    (if w.only_positive { r.max(0.0) } else { r }, lin)
+    let r = if w.only_positive { r.max(0.0) } else { r };
+    (r + w.termination * s.fell as u8 as f32 * s.dt, lin)
 }
 
 /// A command drawn uniformly from the ranges; a planar part slower than `zero_below` is zero.
@@ -501,6 +506,23 @@ mod tests {
         s.lin_vel = [-1.0, 1.0, 2.0];
         s.ang_vel = [5.0, 5.0, 0.0];
         s.knee_clearance = [-0.01; LEGS];
+        assert_eq!(reward(&w, 0.2, &s).0, 0.0);
+    }
+
+    /// The termination penalty is paid on the step of a fall, below the `only_positive` clip
+    /// (a flailing step clipped at zero pays it in full), and not at all where it is 0.
+    #[test]
+    fn a_fall_pays_the_termination_penalty_below_the_clip() {
+        let mut w = weights();
+        w.termination = -400.0;
+        let mut s = standing();
+        s.command = [0.5, 0.0, 0.0];
+        s.lin_vel = [-1.0, 1.0, 2.0];
+        s.ang_vel = [5.0, 5.0, 0.0];
+        assert_eq!(reward(&w, 0.2, &s).0, 0.0);
+        s.fell = true;
+        assert!((reward(&w, 0.2, &s).0 + 400.0 * s.dt).abs() < 1e-6);
+        w.termination = 0.0;
         assert_eq!(reward(&w, 0.2, &s).0, 0.0);
     }
 
