@@ -7,7 +7,8 @@
 //! domain randomisation (friction, added base mass, PD gain factor, action delay, push period)
 //! and a gait frequency. A blown-up world (non-finite state, runaway velocity, a base through
 //! the ground) ends only its own episode; the count is kept. A body falls when its base or a
-//! knee touches the ground or its base tilts past 60°; that ends its episode too.
+//! knee touches the ground or its base tilts past 60°; that ends its episode too (a knee not
+//! in a training task whose `[termination]` lets it be).
 //!
 //! Training envs (`QuadrupedEnv::training`) also run the locomotion task (`task::locomotion`):
 //! a velocity command resampled every `command.resample_s`, the reward of each step, and the
