@@ -19,9 +19,7 @@
 //! the route command, and the promote/demote curriculum of §IV-A5.
 
 use super::{TrainEnv, Transition};
-use crate::config::{
-    LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges, TerminationConfig,
-};
+use crate::config::{LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges};
 use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS, LEGS};
 use crate::error::{Error, Result};
 use crate::eval::FreeMap;
@@ -128,6 +126,8 @@ struct Context {
     task: Option<LocoConfig>,
     /// Envs start a new episode when one ends (training, benchmarks), or stop (trials).
     auto_reset: bool,
+    /// A knee on the ground is a fall: always in trials, in training as `[termination]` says.
+    knee_ends: bool,
 }
 
 struct Slot {
@@ -236,13 +236,10 @@ impl QuadrupedEnv {
             .first()
             .map(|s| s.body.clone())
             .ok_or_else(|| Error::config("--trials", "no trial to run"))?;
-        // A trial ends on the protocol's falls, whatever its policy's training file ended.
-        let task = task.map(|t| LocoConfig {
-            termination: TerminationConfig::default(),
-            ..t.clone()
-        });
-        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task)?;
+        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task.cloned())?;
         env.ctx.auto_reset = false;
+        // A trial ends on the protocol's falls, whatever its policy's training file ended.
+        env.ctx.knee_ends = true;
         let ctx = &env.ctx;
         env.slots
             .par_iter_mut()
@@ -312,6 +309,7 @@ impl QuadrupedEnv {
                 joint_pos: s.joint_pos_noise,
                 joint_vel: s.joint_vel_noise,
             },
+            knee_ends: task.as_ref().is_none_or(|t| t.termination.knee),
             task,
             auto_reset: true,
         };
@@ -674,14 +672,13 @@ impl Slot {
         let blew_up = self.sim.blown_up(raster.height_at(p.x, p.y));
         let up = (self.sim.base_pose().rotation * Vector::Z).z;
         let knees = self.knee_clearance(raster);
-        let knee_ends = ctx.task.as_ref().is_none_or(|t| t.termination.knee);
         let fall = if blew_up {
             None
         } else if up < FALLEN_UP_Z {
             Some(Fall::Tilted)
         } else if self.base_touches(raster) {
             Some(Fall::Base)
-        } else if knee_ends && knees.iter().any(|&c| c < 0.0) {
+        } else if ctx.knee_ends && knees.iter().any(|&c| c < 0.0) {
             Some(Fall::Knee)
         } else {
             None

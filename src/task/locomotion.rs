@@ -215,7 +215,8 @@ pub fn reward(w: &LocoRewardConfig, zero_below: f32, s: &LocoState) -> (f32, f32
             .map_or(0.0, |k| k.weight * knee_clearance(s, k.height));
     let r = sum * s.dt;
     let r = if w.only_positive { r.max(0.0) } else { r };
-    (r + w.termination * s.fell as u8 as f32 * s.dt, lin)
+    let termination = if s.fell { w.termination * s.dt } else { 0.0 };
+    (r + termination, lin)
 }
 
 /// A command drawn uniformly from the ranges; a planar part slower than `zero_below` is zero.
