@@ -41,7 +41,7 @@ fn bench_sim_steps_quadrupeds_on_rough_ground_and_reports_json() {
     assert_eq!(r["terrain"], "rough");
     assert_eq!(r["robot"], "random-quadruped-small");
     assert_eq!(r["env_steps"], 40);
-    assert_eq!(r["physics_substeps"], 2);
+    assert_eq!(r["physics_substeps"], 4);
     assert_eq!(r["rays"], "fast");
     assert_eq!(r["height_scan_points"], 187);
     assert_eq!(r["blowups"], 0);

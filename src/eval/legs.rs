@@ -18,7 +18,7 @@ use super::plot::{Layouts, PathPlot};
 use super::protocol::Protocol;
 use super::report::Summary;
 use super::run::{drive, progress_bar, Scene, TrialEnv, TrialSetup};
-use crate::config::{QuadrupedConfig, SizeClass, TaskConfig};
+use crate::config::{QuadEnvConfig, QuadrupedConfig, SizeClass, TaskConfig};
 use crate::embodiment::{
     sample_quadruped, uniform, LegLayout, QuadrupedBody, WheeledBody, WheeledShape, JOINTS,
 };
@@ -79,22 +79,31 @@ pub fn command_limits(loco: &LocoPolicy) -> (f32, f32) {
 }
 
 /// The simulation trials run under: the locomotion policy's, on the protocol's ground
-/// (`protocol_ground`), with nominal dynamics (friction 1, no added mass, gains as built, no
+/// (`protocol_sim`), with nominal dynamics (friction 1, no added mass, gains as built, no
 /// delay, no pushes) and episodes of `max_steps`.
 pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
-    let mut c = protocol_ground(&loco.meta.config.sim);
+    let mut c = protocol_sim(&loco.meta.config.sim);
     c.env.episode_s = protocol.max_steps as f32 * c.env.control_dt;
     c.env.seed = layout_seed(protocol.seed, usize::MAX, true);
     c.domain_rand.nominal();
     c
 }
 
-/// `sim` on the evaluation's ground: the terrain and hard terrain of the shipped
-/// `configs/quadruped.toml`, whatever ground the policy under test trained on, so that every
-/// policy meets the same layouts.
-pub fn protocol_ground(sim: &QuadrupedConfig) -> QuadrupedConfig {
+/// `sim` on the evaluation's ground and physics: the terrain and hard terrain of the shipped
+/// `configs/quadruped.toml`, and its physics step (its dt, substep mode and solver iterations;
+/// the policy keeps its control step), whatever the policy under test trained on, so that
+/// every policy meets the same layouts in the same simulator.
+pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
     let shipped = QuadrupedConfig::shipped();
+    let physics_dt = shipped.env.control_dt / shipped.env.physics_substeps as f32;
     QuadrupedConfig {
+        env: QuadEnvConfig {
+            physics_substeps: ((sim.env.control_dt / physics_dt).round() as usize).max(1),
+            substep_mode: shipped.env.substep_mode,
+            solver_iterations: shipped.env.solver_iterations,
+            internal_pgs_iterations: shipped.env.internal_pgs_iterations,
+            ..sim.env.clone()
+        },
         terrain: shipped.terrain,
         hard_terrain: shipped.hard_terrain,
         ..sim.clone()
@@ -470,4 +479,34 @@ pub fn evaluate_legs(
         ));
     }
     Ok(summaries)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SubstepMode;
+
+    /// A policy trained at a coarser physics step, or another control step, is evaluated at
+    /// the shipped file's physics dt, substep mode and solver, at its own control step.
+    #[test]
+    fn every_policy_is_evaluated_at_the_shipped_physics() {
+        let shipped = QuadrupedConfig::shipped();
+        let physics_dt = shipped.env.control_dt / shipped.env.physics_substeps as f32;
+        let mut trained = shipped.clone();
+        trained.env.physics_substeps = 1;
+        trained.env.substep_mode = SubstepMode::Solver;
+        trained.env.solver_iterations = 3;
+        trained.env.internal_pgs_iterations = 1;
+        trained.env.control_dt = 2.0 * shipped.env.control_dt;
+        let sim = protocol_sim(&trained);
+        assert_eq!(sim.env.control_dt, trained.env.control_dt);
+        assert_eq!(sim.env.physics_substeps, 2 * shipped.env.physics_substeps);
+        assert!((sim.env.control_dt / sim.env.physics_substeps as f32 - physics_dt).abs() < 1e-7);
+        assert_eq!(sim.env.substep_mode, shipped.env.substep_mode);
+        assert_eq!(sim.env.solver_iterations, shipped.env.solver_iterations);
+        assert_eq!(
+            sim.env.internal_pgs_iterations,
+            shipped.env.internal_pgs_iterations
+        );
+    }
 }

@@ -6,7 +6,7 @@
 //! knee on the ground, or tilted past 60°) before the end, what felled it, and how high each
 //! foot swung.
 
-use super::legs::protocol_ground;
+use super::legs::protocol_sim;
 use crate::config::{SizeClass, TerrainKind};
 use crate::embodiment::{QuadrupedBody, JOINTS, LEGS};
 use crate::env::{Bodies, QuadrupedEnv, CONTACT_SLACK};
@@ -75,7 +75,7 @@ pub fn track(
     body: Arc<QuadrupedBody>,
     spec: &TrackingSpec,
 ) -> Result<Tracking> {
-    let mut cfg = protocol_ground(&policy.meta.config.sim);
+    let mut cfg = protocol_sim(&policy.meta.config.sim);
     cfg.env.num_envs = spec.episodes;
     cfg.env.seed = spec.seed;
     cfg.domain_rand.nominal();
