@@ -31,6 +31,13 @@ pub struct QuadEnvConfig {
     pub seed: u64,
 }
 
+impl QuadEnvConfig {
+    /// The physics step: the control step over its substeps, s.
+    pub fn physics_dt(&self) -> f32 {
+        self.control_dt / self.physics_substeps as f32
+    }
+}
+
 /// Which size class and leg layouts the envs draw their bodies from.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]

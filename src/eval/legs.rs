@@ -18,7 +18,7 @@ use super::plot::{Layouts, PathPlot};
 use super::protocol::Protocol;
 use super::report::Summary;
 use super::run::{drive, progress_bar, Scene, TrialEnv, TrialSetup};
-use crate::config::{QuadEnvConfig, QuadrupedConfig, SizeClass, TaskConfig};
+use crate::config::{QuadrupedConfig, SizeClass, TaskConfig};
 use crate::embodiment::{
     sample_quadruped, uniform, LegLayout, QuadrupedBody, WheeledBody, WheeledShape, JOINTS,
 };
@@ -95,19 +95,17 @@ pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
 /// every policy meets the same layouts in the same simulator.
 pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
     let shipped = QuadrupedConfig::shipped();
-    let physics_dt = shipped.env.control_dt / shipped.env.physics_substeps as f32;
-    QuadrupedConfig {
-        env: QuadEnvConfig {
-            physics_substeps: ((sim.env.control_dt / physics_dt).round() as usize).max(1),
-            substep_mode: shipped.env.substep_mode,
-            solver_iterations: shipped.env.solver_iterations,
-            internal_pgs_iterations: shipped.env.internal_pgs_iterations,
-            ..sim.env.clone()
-        },
+    let mut c = QuadrupedConfig {
         terrain: shipped.terrain,
         hard_terrain: shipped.hard_terrain,
         ..sim.clone()
-    }
+    };
+    let e = &mut c.env;
+    e.physics_substeps = ((e.control_dt / shipped.env.physics_dt()).round() as usize).max(1);
+    e.substep_mode = shipped.env.substep_mode;
+    e.solver_iterations = shipped.env.solver_iterations;
+    e.internal_pgs_iterations = shipped.env.internal_pgs_iterations;
+    c
 }
 
 /// Quadruped trials behind the (v, ω) interface of `TrialEnv`: the envs with their rays, the
@@ -491,7 +489,6 @@ mod tests {
     #[test]
     fn every_policy_is_evaluated_at_the_shipped_physics() {
         let shipped = QuadrupedConfig::shipped();
-        let physics_dt = shipped.env.control_dt / shipped.env.physics_substeps as f32;
         let mut trained = shipped.clone();
         trained.env.physics_substeps = 1;
         trained.env.substep_mode = SubstepMode::Solver;
@@ -501,7 +498,7 @@ mod tests {
         let sim = protocol_sim(&trained);
         assert_eq!(sim.env.control_dt, trained.env.control_dt);
         assert_eq!(sim.env.physics_substeps, 2 * shipped.env.physics_substeps);
-        assert!((sim.env.control_dt / sim.env.physics_substeps as f32 - physics_dt).abs() < 1e-7);
+        assert!((sim.env.physics_dt() - shipped.env.physics_dt()).abs() < 1e-7);
         assert_eq!(sim.env.substep_mode, shipped.env.substep_mode);
         assert_eq!(sim.env.solver_iterations, shipped.env.solver_iterations);
         assert_eq!(

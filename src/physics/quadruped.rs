@@ -77,7 +77,7 @@ impl QuadrupedSim {
         let p = &mut world.integration_parameters;
         match env.substep_mode {
             SubstepMode::Steps => {
-                p.dt = env.control_dt / env.physics_substeps as f32;
+                p.dt = env.physics_dt();
                 p.num_solver_iterations = env.solver_iterations;
             }
             SubstepMode::Solver => {
