@@ -1,5 +1,5 @@
 //! Quadrupeds in the simulator: standing under PD, collapse without it, joint limits, stairs,
-//! knee directions, the heightfield against its raster, blow-ups and determinism.
+//! calf colliders, knee directions, the heightfield against its raster, blow-ups and determinism.
 
 use rand::SeedableRng;
 use rapier3d::prelude::*;
@@ -489,5 +489,47 @@ fn urdf_errors_name_the_link_or_joint() {
     assert!(
         e.contains("unknown quadruped; known: go2, a1, anymal_b"),
         "{e}"
+    );
+}
+
+/// The lowest knee of Go2 collapsed without gains for 3 s on flat ground, its calves with or
+/// without their colliders.
+fn lowest_collapsed_knee(calf_contacts: bool) -> f32 {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.env.calf_contacts = calf_contacts;
+    let go2 = named_quadruped("go2").unwrap().body;
+    let pose = Pose::from_translation(Vector::new(5.0, 5.0, go2.standing_height() + 0.01));
+    let dynamics = Dynamics {
+        gain_factor: 0.0,
+        ..Dynamics::default()
+    };
+    let mut sim = QuadrupedSim::new(
+        Arc::new(go2.clone()),
+        &flat(&cfg),
+        &cfg.env,
+        dynamics,
+        pose,
+        &go2.default_pose,
+    );
+    let mut lowest = f32::INFINITY;
+    for _ in 0..150 {
+        sim.step(&go2.default_pose);
+        lowest = (0..4).fold(lowest, |m, leg| m.min(sim.knee_position(leg).z));
+    }
+    lowest
+}
+
+#[test]
+fn calf_colliders_hold_a_collapsed_body_s_knees_on_the_ground() {
+    let go2 = named_quadruped("go2").unwrap().body;
+    let (with, without) = (lowest_collapsed_knee(true), lowest_collapsed_knee(false));
+    // The capsule is 0.55 x the foot's radius: a knee rests that far over the ground.
+    assert!(
+        with > 0.5 * go2.foot_radius,
+        "a calf sank: knee at {with:.3} m"
+    );
+    assert!(
+        without < 0.0,
+        "a knee without a calf collider at {without:.3} m"
     );
 }

@@ -28,6 +28,11 @@ pub struct QuadEnvConfig {
     pub substep_mode: SubstepMode,
     pub solver_iterations: usize,
     pub internal_pgs_iterations: usize,
+    /// Whether each calf carries a capsule collider from the knee to just above the foot that
+    /// touches the ground and obstacles (as legged_gym's calf meshes do), or the foot alone
+    /// touches them; off in files written before the key.
+    #[serde(default)]
+    pub calf_contacts: bool,
     pub seed: u64,
 }
 

@@ -90,9 +90,9 @@ pub fn trial_config(loco: &LocoPolicy, protocol: &Protocol) -> QuadrupedConfig {
 }
 
 /// `sim` on the evaluation's ground and physics: the terrain and hard terrain of the shipped
-/// `configs/quadruped.toml`, and its physics step (its dt, substep mode and solver iterations;
-/// the policy keeps its control step), whatever the policy under test trained on, so that
-/// every policy meets the same layouts in the same simulator.
+/// `configs/quadruped.toml`, and its physics (its dt, substep mode, solver iterations and
+/// calf colliders; the policy keeps its control step), whatever the policy under test trained
+/// on, so that every policy meets the same layouts in the same simulator.
 pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
     let shipped = QuadrupedConfig::shipped();
     let mut c = QuadrupedConfig {
@@ -105,6 +105,7 @@ pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
     e.substep_mode = shipped.env.substep_mode;
     e.solver_iterations = shipped.env.solver_iterations;
     e.internal_pgs_iterations = shipped.env.internal_pgs_iterations;
+    e.calf_contacts = shipped.env.calf_contacts;
     c
 }
 
@@ -494,6 +495,7 @@ mod tests {
         trained.env.substep_mode = SubstepMode::Solver;
         trained.env.solver_iterations = 3;
         trained.env.internal_pgs_iterations = 1;
+        trained.env.calf_contacts = !shipped.env.calf_contacts;
         trained.env.control_dt = 2.0 * shipped.env.control_dt;
         let sim = protocol_sim(&trained);
         assert_eq!(sim.env.control_dt, trained.env.control_dt);
@@ -505,5 +507,6 @@ mod tests {
             sim.env.internal_pgs_iterations,
             shipped.env.internal_pgs_iterations
         );
+        assert_eq!(sim.env.calf_contacts, shipped.env.calf_contacts);
     }
 }

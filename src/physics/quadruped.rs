@@ -1,5 +1,6 @@
 //! One quadruped in its own rapier world: a multibody of the base (a free root) and four
-//! hip–thigh–calf chains in reduced coordinates, contact spheres for feet, a box for the base.
+//! hip–thigh–calf chains in reduced coordinates, contact spheres for feet, a box for the base
+//! and, where `calf_contacts` is set, a capsule along each calf.
 //!
 //! Each joint is a force-based rapier motor, τ = Kp(a − q) − Kd q̇ solved implicitly in every
 //! solver substep (paper eq. 2; MuJoCo's `<position>` actuator), its force capped by a DC-motor
@@ -19,6 +20,24 @@ const JOINT_DAMPING: f32 = 0.01;
 /// A base faster than this, m/s or rad/s, has blown up.
 const MAX_LIN_VEL: f32 = 30.0;
 const MAX_ANG_VEL: f32 = 100.0;
+
+/// The calf's capsule, a share of the foot's radius so that the foot stays the leg's lowest
+/// point on flat ground: from the knee (the calf frame's origin) to where it meets the foot's
+/// sphere, so that the two never touch the ground at the same place.
+fn calf_collider(body: &QuadrupedBody, leg: &crate::embodiment::Leg, friction: f32) -> Collider {
+    let r = CALF_RADIUS_SHARE * body.foot_radius;
+    let end = leg.foot * (1.0 - body.foot_radius / leg.foot.length());
+    ColliderBuilder::capsule_from_endpoints(Vector::ZERO, end, r)
+        .density(0.0)
+        .friction(friction)
+        .friction_combine_rule(CoefficientCombineRule::Min)
+        .collision_groups(body_groups())
+        .build()
+}
+
+/// The calf capsule's radius over the foot's: Go2's calf cylinder has r 0.012 of its foot
+/// sphere's 0.022 m (`../shared/robot-facts/quadrupeds.md`).
+const CALF_RADIUS_SHARE: f32 = 0.55;
 
 /// The per-episode randomisation a world is built with.
 #[derive(Clone, Copy, Debug)]
@@ -151,6 +170,9 @@ impl QuadrupedSim {
                 .collision_groups(body_groups())
                 .build();
             world.insert_collider(foot, Some(parent));
+            if env.calf_contacts {
+                world.insert_collider(calf_collider(&body, leg, dynamics.friction), Some(parent));
+            }
             calves.push(parent);
         }
         let mut sim = QuadrupedSim {
