@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rapier3d::prelude::*;
 use rayon::prelude::*;
 use std::sync::Arc;
-use xnav::config::{QuadrupedConfig, TerrainKind};
+use xnav::config::{QuadEnvConfig, QuadrupedConfig, TerrainKind};
 use xnav::embodiment::{
     named_quadruped, quadruped_from_urdf, sample_quadruped, LegLayout, QuadrupedBody, JOINTS,
 };
@@ -18,10 +18,20 @@ fn flat(cfg: &QuadrupedConfig) -> Vec<Collider> {
     ground_colliders(&field)
 }
 
-/// A world with `body` dropped from 1 cm over its standing height at (5, 5) on `ground`,
-/// with gains × `gain`.
+/// A world of the shipped physics with `body` dropped from 1 cm over its standing height at
+/// (5, 5) on `ground`, with gains × `gain`.
 fn drop(body: &QuadrupedBody, ground: &[Collider], gain: f32, z0: f32) -> QuadrupedSim {
-    let cfg = QuadrupedConfig::shipped();
+    drop_into(&QuadrupedConfig::shipped().env, body, ground, gain, z0)
+}
+
+/// `drop` in a world of the physics of `env`.
+fn drop_into(
+    env: &QuadEnvConfig,
+    body: &QuadrupedBody,
+    ground: &[Collider],
+    gain: f32,
+    z0: f32,
+) -> QuadrupedSim {
     let pose = Pose::from_translation(Vector::new(5.0, 5.0, z0 + body.standing_height() + 0.01));
     let dynamics = Dynamics {
         gain_factor: gain,
@@ -30,7 +40,7 @@ fn drop(body: &QuadrupedBody, ground: &[Collider], gain: f32, z0: f32) -> Quadru
     QuadrupedSim::new(
         Arc::new(body.clone()),
         ground,
-        &cfg.env,
+        env,
         dynamics,
         pose,
         &body.default_pose,
@@ -498,19 +508,7 @@ fn lowest_collapsed_knee(calf_contacts: bool) -> f32 {
     let mut cfg = QuadrupedConfig::shipped();
     cfg.env.calf_contacts = calf_contacts;
     let go2 = named_quadruped("go2").unwrap().body;
-    let pose = Pose::from_translation(Vector::new(5.0, 5.0, go2.standing_height() + 0.01));
-    let dynamics = Dynamics {
-        gain_factor: 0.0,
-        ..Dynamics::default()
-    };
-    let mut sim = QuadrupedSim::new(
-        Arc::new(go2.clone()),
-        &flat(&cfg),
-        &cfg.env,
-        dynamics,
-        pose,
-        &go2.default_pose,
-    );
+    let mut sim = drop_into(&cfg.env, &go2, &flat(&cfg), 0.0, 0.0);
     let mut lowest = f32::INFINITY;
     for _ in 0..150 {
         sim.step(&go2.default_pose);

@@ -32,9 +32,8 @@ pub struct Args {
     /// quadrupeds go2, a1, anymal_b, random-quadruped-small, random-quadruped-large (see
     /// `xnav robots`). Quadrupeds run the legs' protocol (rough obstacle fields and hard
     /// terrains, at the physics step and calf colliders of configs/quadruped.toml whatever the
-    /// policy trained at)
-    /// with `--policy dwa` or `oracle` walked by the locomotion policy of their size class, or
-    /// with `--policy quad-expert` or a navigation expert's checkpoint.
+    /// policy trained at) with `--policy dwa` or `oracle` walked by the locomotion policy of
+    /// their size class, or with `--policy quad-expert` or a navigation expert's checkpoint.
     #[arg(long, value_delimiter = ',', default_value = "jackal")]
     robot: Vec<String>,
     /// Evaluate a robot described by this URDF instead of named robots: a differential-drive

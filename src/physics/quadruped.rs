@@ -9,7 +9,7 @@
 
 use super::world::body_groups;
 use crate::config::{QuadEnvConfig, SubstepMode};
-use crate::embodiment::{QuadrupedBody, JOINTS, LEGS};
+use crate::embodiment::{Leg, QuadrupedBody, JOINTS, LEGS};
 use rapier3d::prelude::*;
 use std::sync::Arc;
 
@@ -21,18 +21,23 @@ const JOINT_DAMPING: f32 = 0.01;
 const MAX_LIN_VEL: f32 = 30.0;
 const MAX_ANG_VEL: f32 = 100.0;
 
-/// The calf's capsule, a share of the foot's radius so that the foot stays the leg's lowest
-/// point on flat ground: from the knee (the calf frame's origin) to where it meets the foot's
-/// sphere, so that the two never touch the ground at the same place.
-fn calf_collider(body: &QuadrupedBody, leg: &crate::embodiment::Leg, friction: f32) -> Collider {
-    let r = CALF_RADIUS_SHARE * body.foot_radius;
-    let end = leg.foot * (1.0 - body.foot_radius / leg.foot.length());
-    ColliderBuilder::capsule_from_endpoints(Vector::ZERO, end, r)
+/// A leg's contact shape on its calf link: the foot's material (friction with the min rule,
+/// touching the ground and obstacles only).
+fn leg_collider(shape: ColliderBuilder, friction: f32) -> Collider {
+    shape
         .density(0.0)
         .friction(friction)
         .friction_combine_rule(CoefficientCombineRule::Min)
         .collision_groups(body_groups())
         .build()
+}
+
+/// The calf's capsule from the knee (the calf frame's origin) to where it meets the foot's
+/// sphere, its radius a share of the foot's so that the foot stays the leg's lowest point on
+/// flat ground.
+fn calf_capsule(body: &QuadrupedBody, leg: &Leg) -> ColliderBuilder {
+    let end = leg.foot * (1.0 - body.foot_radius / leg.foot.length());
+    ColliderBuilder::capsule_from_endpoints(Vector::ZERO, end, CALF_RADIUS_SHARE * body.foot_radius)
 }
 
 /// The calf capsule's radius over the foot's: Go2's calf cylinder has r 0.012 of its foot
@@ -162,16 +167,11 @@ impl QuadrupedSim {
                 first_joint.get_or_insert(h);
                 parent = child;
             }
-            let foot = ColliderBuilder::ball(body.foot_radius)
-                .translation(leg.foot)
-                .density(0.0)
-                .friction(dynamics.friction)
-                .friction_combine_rule(CoefficientCombineRule::Min)
-                .collision_groups(body_groups())
-                .build();
-            world.insert_collider(foot, Some(parent));
+            let foot = ColliderBuilder::ball(body.foot_radius).translation(leg.foot);
+            world.insert_collider(leg_collider(foot, dynamics.friction), Some(parent));
             if env.calf_contacts {
-                world.insert_collider(calf_collider(&body, leg, dynamics.friction), Some(parent));
+                let calf = leg_collider(calf_capsule(&body, leg), dynamics.friction);
+                world.insert_collider(calf, Some(parent));
             }
             calves.push(parent);
         }
