@@ -89,6 +89,68 @@ fn navigation_rows_carry_the_goal_the_route_hint_and_its_command() {
     }
 }
 
+/// With `navigation.regoal`, a body that stands within the tolerance of its goal through the
+/// rest window (1 s, as an evaluation's trial ends) is paid at once the goal reward the rest
+/// of its episode would pay there, and draws a new goal and reference speed; without it, it
+/// stands at its one goal.
+#[test]
+fn a_rest_at_the_goal_pays_the_rest_of_its_reward_and_draws_the_next_goal() {
+    let mut cfg = tiny("quad_small.toml");
+    cfg.sim.hard_terrain.kinds = vec![xnav::config::TerrainKind::Flat];
+    cfg.sim.terrain.initial_level_max = 0;
+    // Bodies that stand on their default pose: full gains, no pushes.
+    cfg.sim.domain_rand.gain_factor = [1.0, 1.0];
+    cfg.sim.domain_rand.push_velocity = 0.0;
+    let nav = cfg.navigation.as_mut().unwrap();
+    nav.task.goal_distance = [0.5, 0.5];
+    nav.task.goal_tolerance = 1.0;
+    let run = |regoal: bool| {
+        let mut cfg = cfg.clone();
+        cfg.navigation.as_mut().unwrap().regoal = regoal;
+        let mut env = QuadrupedEnv::training(&cfg, false).unwrap();
+        let l = env.layout().clone();
+        let v_ref = |env: &QuadrupedEnv| -> Vec<f32> {
+            let at = l.nav.start + 2;
+            env.obs().chunks_exact(l.len).map(|r| r[at]).collect()
+        };
+        let zero = vec![0.0; 12 * env.num_envs()];
+        // Per env: the steps whose reward held the rest of the goal reward, and whether each
+        // drew a new reference speed.
+        let mut paid = vec![Vec::new(); env.num_envs()];
+        let mut drew = vec![Vec::new(); env.num_envs()];
+        for step in 1..=80 {
+            let before = v_ref(&env);
+            TrainEnv::step(&mut env, &zero);
+            let after = v_ref(&env);
+            for (i, info) in env.infos().iter().enumerate() {
+                assert!(
+                    !info.reset,
+                    "env {i} ended its episode at step {step}: {info:?}"
+                );
+                if info.reward > 2.0 {
+                    paid[i].push(step);
+                }
+                if before[i] != after[i] {
+                    drew[i].push(step);
+                }
+            }
+        }
+        (paid, drew)
+    };
+    let (paid, drew) = run(true);
+    for (i, (p, d)) in paid.iter().zip(&drew).enumerate() {
+        assert!(
+            p.len() == 1 && p[0] >= 50 && p == d,
+            "env {i}: paid at steps {p:?}, new goals at {d:?}"
+        );
+    }
+    let (paid, drew) = run(false);
+    assert!(
+        paid.iter().chain(&drew).all(|s| s.is_empty()),
+        "{paid:?} {drew:?}"
+    );
+}
+
 /// Near the goal the route's direction fades with the route left, remaining / tolerance, so
 /// that it does not swing round as the base sways over the goal: full 2 m out, 0.6 of it
 /// 0.3 m out (tolerance 0.5 m), zero on the goal.

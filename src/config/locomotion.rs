@@ -91,6 +91,13 @@ pub struct QuadNavConfig {
     pub reward: RewardConfig,
     pub curriculum: CurriculumConfig,
     pub locomotion: f32,
+    /// Training: a body that rests at its goal (`task::RestWindow` within the tolerance, as an
+    /// evaluation's trial ends) is paid the goal reward the rest of the episode would pay
+    /// there (`task::reward::rest_of_goal`) and given a new goal and reference speed from where
+    /// it stands, so that an episode holds several stops and starts; false (and absent, in the
+    /// files before the key): it stands at its one goal to the time-out.
+    #[serde(default)]
+    pub regoal: bool,
 }
 
 /// The velocity commands (legged_gym `commands`), base frame.

@@ -31,8 +31,8 @@ use crate::task::locomotion::{
     next_level, reward, sample_command, terrain_column, terrain_row, CommandedPose, LocoState,
 };
 use crate::task::quad_nav::route_command;
-use crate::task::reward::{StepState, Terms};
-use crate::task::Fall;
+use crate::task::reward::{rest_of_goal, StepState, Terms};
+use crate::task::{Fall, RestWindow};
 use crate::terrain::{HardGrid, Raster, RouteField, RouteHint};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -168,16 +168,20 @@ struct Slot {
 
 /// One navigation episode of a slot. It runs to its time limit: resting at the goal does not
 /// end it early (as it does for wheels), because the locomotion reward that standing still
-/// earns would then be lost, and the policy would learn not to rest.
+/// earns would then be lost, and the policy would learn not to rest. With
+/// `navigation.regoal` the rest pays what ending would, and a new goal follows.
 #[derive(Default)]
 struct NavEpisode {
     goal: (f32, f32),
     v_ref: f32,
     route: RouteField,
+    /// The base's planar poses since the goal was set, to tell a rest at it.
+    rest: Option<RestWindow>,
     /// The last hint and where it was read (a step's reward and the observation after it
     /// read it at the same point).
     hint: Option<((f32, f32), RouteHint)>,
-    /// The goal reward so far, as a share of its maximum.
+    /// The goal reward of the episode so far, as a share of its weight (of one goal's
+    /// maximum; with `regoal` the goals' sum).
     goal_share: f32,
 }
 
@@ -573,15 +577,16 @@ impl Slot {
         if let Some(task) = &ctx.task {
             self.command = sample_command(&task.command, &mut self.rng);
             if let Some(nav) = &task.navigation {
-                self.begin_navigation(ctx, nav);
+                self.nav.goal_share = 0.0;
+                self.begin_navigation(ctx, nav, self.start);
             }
         }
     }
 
-    /// A goal `navigation.task.goal_distance` away with a path for the body's footprint (as
-    /// the evaluation draws them) and a reference speed, or a trial's own; and the route to
-    /// the goal.
-    fn begin_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig) {
+    /// A goal `navigation.task.goal_distance` from `from` with a path for the body's
+    /// footprint (as the evaluation draws them) and a reference speed, or a trial's own; and
+    /// the route to the goal.
+    fn begin_navigation(&mut self, ctx: &Context, nav: &QuadNavConfig, from: (f32, f32)) {
         let raster = &ctx.grid.fields[self.field].raster;
         let (length, width) = self.body.footprint();
         let radius = 0.5 * length.hypot(width);
@@ -590,25 +595,25 @@ impl Slot {
             None => {
                 let free =
                     FreeMap::new(raster, radius).off_edges(ctx.cfg.terrain.clearance + radius);
-                let start = self.start;
-                let mut goal = start;
+                let mut goal = from;
                 for _ in 0..64 {
                     let d = uniform(&mut self.rng, nav.task.goal_distance);
                     let a = self.rng.random_range(0.0..std::f32::consts::TAU);
-                    goal = (start.0 + d * a.cos(), start.1 + d * a.sin());
-                    if free.shortest_path(start, goal).is_some() {
+                    goal = (from.0 + d * a.cos(), from.1 + d * a.sin());
+                    if free.shortest_path(from, goal).is_some() {
                         break;
                     }
                 }
                 (goal, uniform(&mut self.rng, nav.task.ref_speed))
             }
         };
+        let pose = self.planar_pose();
         let n = &mut self.nav;
         n.goal = goal;
         n.v_ref = v_ref;
         n.route.build(raster, 0.5 * width, radius, goal);
         n.hint = None;
-        n.goal_share = 0.0;
+        n.rest = Some(RestWindow::new(pose));
     }
 
     /// The base's `(x, y, yaw)`.
@@ -755,8 +760,9 @@ impl Slot {
 
     /// The navigation task's step: the reward is the navigation reward r_task · exp(c_reg ·
     /// r_reg) of `task::reward` plus `locomotion` × the locomotion reward of the route command
-    /// the policy was given; walking off the subfield is a failure, not a time-out; at an
-    /// episode's end the level moves by §IV-A5's rule (a fall demotes).
+    /// the policy was given; walking off the subfield is a failure, not a time-out; with
+    /// `navigation.regoal`, a rest at the goal pays the rest of its goal reward and draws the
+    /// next goal; at an episode's end the level moves by §IV-A5's rule (a fall demotes).
     fn navigate(
         &mut self,
         ctx: &Context,
@@ -774,6 +780,13 @@ impl Slot {
         let hint = self.nav.hint(raster, (x, y));
         let timeout = info.time_out && !info.out_of_bounds;
         info.time_out = timeout;
+        let rests = self
+            .nav
+            .rest
+            .as_mut()
+            .is_some_and(|w| w.push((x, y, yaw), dt));
+        let regoal =
+            nav.regoal && self.fixed.is_none() && !info.reset && rests && distance <= tolerance;
         if !info.blew_up {
             let (v, w) = self.sim.base_velocity();
             let steps_left = ctx.cfg.episode_steps().saturating_sub(self.steps as usize);
@@ -790,10 +803,16 @@ impl Slot {
                 tolerance,
                 ..StepState::default()
             };
-            let terms = Terms::of(&state, &nav.reward);
-            self.nav.goal_share += terms.goal * dt;
+            let mut terms = Terms::of(&state, &nav.reward);
+            if regoal {
+                terms.settled = rest_of_goal(&state, nav.reward.goal_window_s);
+            }
+            self.nav.goal_share += terms.goal * dt + terms.settled;
             let (walk, _) = self.reward(ctx, task, raster, action_last, knees, info.fell());
             info.reward = terms.reward(&nav.reward, true, dt) + nav.locomotion * walk;
+        }
+        if regoal {
+            self.begin_navigation(ctx, nav, (x, y));
         }
         if info.reset {
             info.success = timeout && distance <= tolerance;
