@@ -780,13 +780,15 @@ impl Slot {
         let hint = self.nav.hint(raster, (x, y));
         let timeout = info.time_out && !info.out_of_bounds;
         info.time_out = timeout;
-        let rests = self
-            .nav
-            .rest
-            .as_mut()
-            .is_some_and(|w| w.push((x, y, yaw), dt));
-        let regoal =
-            nav.regoal && self.fixed.is_none() && !info.reset && rests && distance <= tolerance;
+        // The rest window is kept only where a rest can draw the next goal: training.
+        let rests = nav.regoal
+            && self.fixed.is_none()
+            && self
+                .nav
+                .rest
+                .as_mut()
+                .is_some_and(|w| w.push((x, y, yaw), dt));
+        let regoal = rests && !info.reset && distance <= tolerance;
         if !info.blew_up {
             let (v, w) = self.sim.base_velocity();
             let steps_left = ctx.cfg.episode_steps().saturating_sub(self.steps as usize);
