@@ -428,4 +428,42 @@ fn a_warm_started_expert_walks_a1_to_its_goals_in_the_quadruped_eval() {
             .contains("navigation expert of the Large class"),
         "{err}"
     );
+
+    // Beside the shipped expert, trained on both groups of layouts, the warm start as a
+    // terrain expert (its layouts the hard terrains alone) walks the hard-terrain trials,
+    // each as it walked it alone above; the shipped expert walks the obstacle fields.
+    use xnav::config::TerrainKind;
+    use xnav::policy::expert_path;
+    let alone = s.trial_results.clone();
+    let mut terrain = LocoPolicy::load(&weights).unwrap();
+    terrain.meta.config.sim.hard_terrain.kinds = vec![
+        TerrainKind::StairsUp,
+        TerrainKind::StairsDown,
+        TerrainKind::Blocks,
+        TerrainKind::Rough,
+    ];
+    let mut pair = vec![
+        LocoPolicy::load(&expert_path(SizeClass::Small)).unwrap(),
+        terrain,
+    ];
+    assert!(pair[1].share_of(TerrainKind::Blocks) > pair[0].share_of(TerrainKind::Blocks));
+    let policy = LegPolicy::Experts("pair".into());
+    let both = &evaluate_legs(&task, &protocol, &robots, policy, &mut pair, None).unwrap()[0];
+    let (mut fields, mut differ) = (0, 0);
+    for (a, b) in alone.iter().zip(&both.trial_results) {
+        assert_eq!(a.trial, b.trial);
+        if a.kind.is_some_and(|k| k.is_obstacle_field()) {
+            fields += 1;
+            differ += usize::from(a != b);
+        } else {
+            assert_eq!(
+                a, b,
+                "a hard-terrain trial not walked by the terrain expert"
+            );
+        }
+    }
+    assert!(
+        fields > 0 && differ > 0,
+        "{differ} of {fields} obstacle-field trials changed"
+    );
 }

@@ -280,10 +280,10 @@ fn leg_experts(
     legs: &[(String, LegRobot)],
 ) -> anyhow::Result<(String, Vec<LocoPolicy>)> {
     if name == SHIPPED_EXPERT {
-        let experts = classes(legs)
-            .into_iter()
-            .map(LocoPolicy::shipped_expert)
-            .collect::<xnav::Result<Vec<_>>>()?;
+        let mut experts = Vec::new();
+        for class in classes(legs) {
+            experts.extend(LocoPolicy::shipped_experts(class)?);
+        }
         return Ok((name.into(), experts));
     }
     let path = Path::new(name);

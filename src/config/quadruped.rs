@@ -176,6 +176,15 @@ impl TerrainKind {
             TerrainKind::RoughObstacles => "rough_obstacles",
         }
     }
+
+    /// Whether it is level ground or an obstacle field, the layouts of the paper's obstacle
+    /// experts; the others are the hard terrains of its terrain experts (§V-A1).
+    pub fn is_obstacle_field(self) -> bool {
+        matches!(
+            self,
+            TerrainKind::Flat | TerrainKind::Obstacles | TerrainKind::RoughObstacles
+        )
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -18,7 +18,7 @@ use super::plot::{Layouts, PathPlot};
 use super::protocol::Protocol;
 use super::report::Summary;
 use super::run::{drive, progress_bar, Scene, TrialEnv, TrialSetup};
-use crate::config::{QuadrupedConfig, SizeClass, TaskConfig};
+use crate::config::{QuadrupedConfig, SizeClass, TaskConfig, TerrainKind};
 use crate::embodiment::{
     sample_quadruped, uniform, LegLayout, QuadrupedBody, WheeledBody, WheeledShape, JOINTS,
 };
@@ -115,7 +115,9 @@ pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
 /// height scan) that a (v, ω) policy reads.
 pub struct LeggedTrials<'a> {
     env: QuadrupedEnv,
-    walker: &'a mut LocoPolicy,
+    /// The policies that walk, and which of them walks each env.
+    walkers: Vec<&'a mut LocoPolicy>,
+    picks: Vec<usize>,
     /// Whether the walker follows the commands (the modular baseline).
     commanded: bool,
     layout: SensorLayout,
@@ -127,14 +129,18 @@ pub struct LeggedTrials<'a> {
     limits: (f32, f32),
     status: Vec<(Outcome, bool)>,
     joints: Vec<f32>,
+    /// One walker's rows and their joint targets.
+    picked: Vec<f32>,
+    picked_joints: Vec<f32>,
 }
 
 impl<'a> LeggedTrials<'a> {
-    /// Trials of `env` toward `goals` at `v_refs`, walked by `walker`, which follows the
-    /// commands if `commanded`.
+    /// Trials of `env` toward `goals` at `v_refs`, env i walked by `walkers[picks[i]]` (which
+    /// follow the commands if `commanded`; the first bounds them).
     pub fn new(
         env: QuadrupedEnv,
-        walker: &'a mut LocoPolicy,
+        walkers: Vec<&'a mut LocoPolicy>,
+        picks: Vec<usize>,
         commanded: bool,
         goals: Vec<(f32, f32)>,
         v_refs: Vec<f32>,
@@ -142,12 +148,13 @@ impl<'a> LeggedTrials<'a> {
     ) -> Self {
         let n = env.num_envs();
         let layout = SensorLayout::wheeled(0);
-        let limits = command_limits(walker);
+        let limits = command_limits(walkers[0]);
         let mut t = LeggedTrials {
             rows: vec![0.0; n * layout.len],
             layout,
             env,
-            walker,
+            walkers,
+            picks,
             commanded,
             goals,
             v_refs,
@@ -156,9 +163,31 @@ impl<'a> LeggedTrials<'a> {
             limits,
             status: vec![(Outcome::Running, false); n],
             joints: vec![0.0; n * JOINTS],
+            picked: Vec::new(),
+            picked_joints: Vec::new(),
         };
         t.write_rows();
         t
+    }
+
+    /// Each walker's joint targets for the envs it walks.
+    fn walk(&mut self) {
+        let layout = self.env.layout();
+        let obs = self.env.obs();
+        for (w, walker) in self.walkers.iter_mut().enumerate() {
+            let mine = || (0..self.picks.len()).filter(|&i| self.picks[i] == w);
+            self.picked.clear();
+            for i in mine() {
+                self.picked
+                    .extend_from_slice(&obs[i * layout.len..(i + 1) * layout.len]);
+            }
+            let n = self.picked.len() / layout.len;
+            self.picked_joints.resize(n * JOINTS, 0.0);
+            walker.act(layout, &self.picked, &mut self.picked_joints);
+            for (i, joints) in mine().zip(self.picked_joints.chunks_exact(JOINTS)) {
+                self.joints[i * JOINTS..(i + 1) * JOINTS].copy_from_slice(joints);
+            }
+        }
     }
 
     /// The navigation rows from the envs' state: (v, ω), the goal in the base frame, the
@@ -205,8 +234,7 @@ impl TrialEnv for LeggedTrials<'_> {
             let v = c[0].clamp(-max_v, max_v);
             self.env.set_command(i, [v, 0.0, c[1].clamp(-max_w, max_w)]);
         }
-        self.walker
-            .act(self.env.layout(), self.env.obs(), &mut self.joints);
+        self.walk();
         self.env.step(&self.joints);
         self.steps += 1;
         for (s, info) in self.status.iter_mut().zip(self.env.infos()) {
@@ -405,20 +433,18 @@ pub fn evaluate_legs(
             LegRobot::Named(b) => super::size_class(b),
             LegRobot::Random(c) => *c,
         };
-        let walker = walkers
-            .iter_mut()
-            .find(|l| l.class() == class)
-            .ok_or_else(|| Error::Robot {
-                source_name: format!("--robot {name}"),
-                message: format!(
-                    "no {} of the {class:?} class was loaded",
-                    if experts {
-                        "navigation expert"
-                    } else {
-                        "locomotion policy"
-                    }
-                ),
-            })?;
+        let own: Vec<&mut LocoPolicy> = walkers.iter_mut().filter(|l| l.class() == class).collect();
+        let walker = own.first().ok_or_else(|| Error::Robot {
+            source_name: format!("--robot {name}"),
+            message: format!(
+                "no {} of the {class:?} class was loaded",
+                if experts {
+                    "navigation expert"
+                } else {
+                    "locomotion policy"
+                }
+            ),
+        })?;
         let sim = trial_config(walker, protocol);
         let grid = Arc::new(HardGrid::held_out_legs(
             &sim.terrain,
@@ -440,11 +466,26 @@ pub fn evaluate_legs(
         let rays = policy.reads_rays();
         let env =
             QuadrupedEnv::trials(&sim, grid.clone(), &drawn.starts, rays, navigation.as_ref())?;
+        if let Some(other) = own.iter().find(|w| !w.reads(env.layout())) {
+            return Err(Error::Robot {
+                source_name: format!("--robot {name}"),
+                message: format!(
+                    "the {class:?} class's policies read different rows ({} and {} values)",
+                    own[0].meta.layout.len, other.meta.layout.len
+                ),
+            });
+        }
+        let picks = drawn
+            .starts
+            .iter()
+            .map(|s| pick(&own, grid.fields[s.field].kind))
+            .collect();
         let goals = drawn.starts.iter().map(|s| s.goal).collect();
         let v_refs = drawn.starts.iter().map(|s| s.v_ref).collect();
         let mut trials = LeggedTrials::new(
             env,
-            walker,
+            own,
+            picks,
             navigation.is_none(),
             goals,
             v_refs,
@@ -478,6 +519,18 @@ pub fn evaluate_legs(
         ));
     }
     Ok(summaries)
+}
+
+/// Which of a size class's `walkers` walks a trial on `kind`: the one trained most on layouts
+/// of its group (obstacle fields or hard terrains, `LocoPolicy::share_of`), the first on a tie.
+fn pick(walkers: &[&mut LocoPolicy], kind: TerrainKind) -> usize {
+    let mut best = 0;
+    for (i, w) in walkers.iter().enumerate() {
+        if w.share_of(kind) > walkers[best].share_of(kind) {
+            best = i;
+        }
+    }
+    best
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! expert reads its trial's goal from the row and walks to it.
 
 use super::expert::{expert_network, ExpertMeta};
-use crate::config::{LocoConfig, SizeClass};
+use crate::config::{LocoConfig, SizeClass, TerrainKind};
 use crate::embodiment::{QuadrupedBody, JOINTS};
 use crate::error::{Error, Result};
 use crate::nn::{device, matrix, values, ActorCritic};
@@ -34,6 +34,12 @@ pub fn shipped_path(class: SizeClass) -> PathBuf {
 /// as `shipped_path` finds the locomotion policies.
 pub fn expert_path(class: SizeClass) -> PathBuf {
     asset(&format!("quad_{}.safetensors", class_name(class)))
+}
+
+/// Where the shipped terrain expert of `class` lies where one is shipped (trained on the hard
+/// terrains, `assets/policies/quad_CLASS_terrain`), found as `shipped_path` finds the others.
+pub fn terrain_expert_path(class: SizeClass) -> PathBuf {
+    asset(&format!("quad_{}_terrain.safetensors", class_name(class)))
 }
 
 fn class_name(class: SizeClass) -> &'static str {
@@ -83,6 +89,17 @@ impl LocoPolicy {
         )
     }
 
+    /// The shipped navigation experts of `class`: its expert, and its terrain expert where one
+    /// is shipped (`--policy quad-expert`).
+    pub fn shipped_experts(class: SizeClass) -> Result<Vec<Self>> {
+        let mut experts = vec![Self::shipped_expert(class)?];
+        let terrain = terrain_expert_path(class);
+        if terrain.exists() {
+            experts.push(Self::load(&terrain)?);
+        }
+        Ok(experts)
+    }
+
     /// The policy at `path`, or the error `missing` if there is none.
     fn load_shipped(path: &Path, missing: String) -> Result<Self> {
         if !path.exists() {
@@ -104,6 +121,19 @@ impl LocoPolicy {
     /// The size class it was trained on.
     pub fn class(&self) -> SizeClass {
         self.meta.config.sim.bodies.class
+    }
+
+    /// The share of its training layouts (`sim.hard_terrain.kinds`, one per column in turn) of
+    /// `kind`'s group, obstacle fields or hard terrains: the expert of a size class with the
+    /// largest share walks a trial on `kind` (`eval::legs`), as the paper's obstacle and
+    /// terrain experts would be used.
+    pub fn share_of(&self, kind: TerrainKind) -> f32 {
+        let kinds = &self.meta.config.sim.hard_terrain.kinds;
+        let like = kinds
+            .iter()
+            .filter(|k| k.is_obstacle_field() == kind.is_obstacle_field())
+            .count();
+        like as f32 / kinds.len() as f32
     }
 
     /// `body` as this policy drives it: joint target = default + the policy's action scale (its
