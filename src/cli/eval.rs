@@ -48,7 +48,7 @@ pub struct Args {
     /// Policies, comma-separated: `xnav` (the shipped Nav-ACT, distilled here and compiled in),
     /// `wheel-expert` (the shipped PPO expert, compiled in), `dwa` (the classical baseline),
     /// `oracle` (A* on the true map and pure pursuit from the true pose: the layouts' ceiling),
-    /// `quad-expert` (the shipped quadruped navigation experts, one per size class), or a
+    /// `quad-expert` (the shipped quadruped navigation experts: each size class's, and on the hard terrains its terrain expert where one is shipped), or a
     /// checkpoint (`NAME.safetensors` beside its `NAME.json`) of an expert (wheeled, or a
     /// quadruped navigation expert of `configs/quad_*.toml`) or of Nav-ACT (`xnav distill`). An expert reads the height scan and its body's
     /// parameters (privileged, simulation only), so it casts no rays; Nav-ACT and DWA read rays.
