@@ -115,9 +115,9 @@ pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
 /// height scan) that a (v, ω) policy reads.
 pub struct LeggedTrials<'a> {
     env: QuadrupedEnv,
-    /// The policies that walk, and which of them walks each env.
+    /// The policies that walk, and the envs each walks.
     walkers: Vec<&'a mut LocoPolicy>,
-    picks: Vec<usize>,
+    groups: Vec<Vec<usize>>,
     /// Whether the walker follows the commands (the modular baseline).
     commanded: bool,
     layout: SensorLayout,
@@ -149,12 +149,15 @@ impl<'a> LeggedTrials<'a> {
         let n = env.num_envs();
         let layout = SensorLayout::wheeled(0);
         let limits = command_limits(walkers[0]);
+        let groups = (0..walkers.len())
+            .map(|w| (0..n).filter(|&i| picks[i] == w).collect())
+            .collect();
         let mut t = LeggedTrials {
             rows: vec![0.0; n * layout.len],
             layout,
             env,
             walkers,
-            picks,
+            groups,
             commanded,
             goals,
             v_refs,
@@ -170,21 +173,24 @@ impl<'a> LeggedTrials<'a> {
         t
     }
 
-    /// Each walker's joint targets for the envs it walks.
+    /// Each walker's joint targets for the envs it walks; a walker of every env reads the rows
+    /// in place.
     fn walk(&mut self) {
         let layout = self.env.layout();
         let obs = self.env.obs();
-        for (w, walker) in self.walkers.iter_mut().enumerate() {
-            let mine = || (0..self.picks.len()).filter(|&i| self.picks[i] == w);
+        for (walker, envs) in self.walkers.iter_mut().zip(&self.groups) {
+            if envs.len() == self.env.num_envs() {
+                walker.act(layout, obs, &mut self.joints);
+                continue;
+            }
             self.picked.clear();
-            for i in mine() {
+            for &i in envs {
                 self.picked
                     .extend_from_slice(&obs[i * layout.len..(i + 1) * layout.len]);
             }
-            let n = self.picked.len() / layout.len;
-            self.picked_joints.resize(n * JOINTS, 0.0);
+            self.picked_joints.resize(envs.len() * JOINTS, 0.0);
             walker.act(layout, &self.picked, &mut self.picked_joints);
-            for (i, joints) in mine().zip(self.picked_joints.chunks_exact(JOINTS)) {
+            for (&i, joints) in envs.iter().zip(self.picked_joints.chunks_exact(JOINTS)) {
                 self.joints[i * JOINTS..(i + 1) * JOINTS].copy_from_slice(joints);
             }
         }

@@ -38,7 +38,7 @@ pub fn expert_path(class: SizeClass) -> PathBuf {
 
 /// Where the shipped terrain expert of `class` lies where one is shipped (trained on the hard
 /// terrains, `assets/policies/quad_CLASS_terrain`), found as `shipped_path` finds the others.
-pub fn terrain_expert_path(class: SizeClass) -> PathBuf {
+fn terrain_expert_path(class: SizeClass) -> PathBuf {
     asset(&format!("quad_{}_terrain.safetensors", class_name(class)))
 }
 

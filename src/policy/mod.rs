@@ -12,7 +12,7 @@ mod temporal_ensemble;
 
 pub use dwa::Dwa;
 pub use expert::Expert;
-pub use locomotion::{expert_path, shipped_path, terrain_expert_path, LocoPolicy, SHIPPED_EXPERT};
+pub use locomotion::{expert_path, shipped_path, LocoPolicy, SHIPPED_EXPERT};
 pub use nav_act::NavActPolicy;
 pub use temporal_ensemble::TemporalEnsemble;
 
