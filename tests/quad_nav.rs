@@ -293,6 +293,27 @@ fn a_kept_normaliser_reads_the_policy_inputs_as_it_learned_them() {
     assert!(n.mean[d..].iter().any(|m| *m != 0.0), "{:?}", &n.mean[d..]);
 }
 
+/// A warm start keeps the policy's action σ, and `train.warm_std` replaces it on every joint,
+/// the means untouched: a fine-tune that explores again from the same gait.
+#[test]
+fn a_warm_std_sets_the_warm_starts_action_noise_afresh() {
+    let (loco, weights) = loco_checkpoint(&tiny("quad_loco_small.toml"), "std");
+    let mut nav_cfg = tiny("quad_small.toml");
+    let kept = warm_trainer(&nav_cfg, &weights).unwrap();
+    assert_eq!(kept.ppo.model.std(), loco.ppo.model.std());
+    nav_cfg.train.warm_std = Some(0.4);
+    let reset = warm_trainer(&nav_cfg, &weights).unwrap();
+    let std = reset.ppo.model.std();
+    assert_eq!(std.len(), 12);
+    assert!(std.iter().all(|s| (s - 0.4).abs() < 1e-6), "{std:?}");
+    let d = kept.layout.len;
+    let rows = matrix(vec![0.3; 2 * d], 2, d, &train_device());
+    assert_eq!(
+        values(kept.ppo.model.policy(rows.clone()).mean),
+        values(reset.ppo.model.policy(rows).mean)
+    );
+}
+
 /// `--init` from the small class (0.25 rad per unit of action) into the large class's file
 /// (0.5 rad) halves the actions' means and standard deviations: the policy asks for the joint
 /// targets it asked for before.

@@ -102,6 +102,12 @@ pub struct TrainConfig {
     /// were warm-started.
     #[serde(default)]
     pub keep_normalizer: bool,
+    /// A warm start's action σ, the same on every joint, in place of the policy's own: a
+    /// fine-tune of a policy whose σ has fallen explores again, and the KL target of the
+    /// adaptive learning rate (∝ Δμ² / σ² per joint) lets its mean move farther each step.
+    /// Absent: the policy's σ (the shipped runs).
+    #[serde(default)]
+    pub warm_std: Option<f32>,
 }
 
 impl RewardConfig {
@@ -192,5 +198,8 @@ impl TrainConfig {
             1,
             1_000_000,
         );
+        if let Some(std) = self.warm_std {
+            c.within("train.warm_std", std, 0.01, 5.0);
+        }
     }
 }

@@ -72,6 +72,16 @@ impl ActorCritic {
         }
     }
 
+    /// The same networks with σ = `std` on every action component.
+    pub fn with_std(self, std: f32) -> Self {
+        let actions = self.log_std.val().dims()[0];
+        let device = self.log_std.val().device();
+        ActorCritic {
+            log_std: Param::from_tensor(Tensor::full([actions], std.ln(), &device)),
+            ..self
+        }
+    }
+
     /// π(·|o) for a batch of normalised observations `[n, obs]`.
     pub fn policy(&self, obs: Tensor<2>) -> Gaussian {
         Gaussian {

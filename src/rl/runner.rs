@@ -181,7 +181,7 @@ pub fn resume_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<(Trainer<
 /// (a navigation task's route commands, all forward, standardised afresh, read a stop as a
 /// fast walk backward). Where the configuration's action scale
 /// differs from the policy's, its actions are rescaled to ask for the same joint targets
-/// (`ActorCritic::scale_actions`).
+/// (`ActorCritic::scale_actions`). `train.warm_std` sets its action σ afresh.
 pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>> {
     let mut trainer = Trainer::new(cfg)?;
     let meta = fitting_meta(&trainer, weights, true)?;
@@ -203,6 +203,10 @@ pub fn warm_trainer<C: TrainTask>(cfg: &C, weights: &Path) -> Result<Trainer<C>>
             )
         })?
         .scale_actions(meta.config.action_scale() / cfg.action_scale());
+    let model = match cfg.run().warm_std {
+        Some(std) => model.with_std(std),
+        None => model,
+    };
     trainer.warm_start(model, weights.display().to_string(), meta.iteration);
     Ok(trainer)
 }
