@@ -348,6 +348,41 @@ fn the_hardest_rough_ground_is_no_steeper_than_legged_gyms() {
     );
 }
 
+/// The hardest rough ground's bumps are legged_gym's: heights of up to ±`rough_noise` on a
+/// 0.2 m lattice, interpolated between its nodes, so that no step between neighbouring cells is
+/// steeper than the lattice's (2 × 0.05 m over 0.2 m), where bumps held on single cell pairs
+/// made 5 cm-wide ramps of up to 67°; and they are there, a few centimetres across a field.
+#[test]
+fn the_hardest_rough_grounds_bumps_are_no_steeper_than_legged_gyms_lattice() {
+    let mut cfg = QuadrupedConfig::shipped();
+    cfg.hard_terrain.rough_elevation = [0.0, 0.0];
+    let last = cfg.terrain.rows - 1;
+    let noise = cfg.hard_terrain.rough_noise[1];
+    let f = HardField::generate(&cfg.terrain, &cfg.hard_terrain, TerrainKind::Rough, last, 3);
+    let r = &f.raster;
+    let steepest = (0..r.n * r.n)
+        .filter(|k| k % r.n + 1 < r.n && k / r.n + 1 < r.n)
+        .map(|k| {
+            let h = r.height[k];
+            (r.height[k + 1] - h)
+                .abs()
+                .max((r.height[k + r.n] - h).abs())
+        })
+        .fold(0.0, f32::max);
+    let bound = 2.0 * noise * r.cell / 0.2;
+    assert!(
+        steepest <= bound + 1e-4,
+        "a step of {steepest} m between neighbouring cells, above the lattice's {bound}"
+    );
+    let (lo, hi) = r
+        .height
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
+            (a.min(h), b.max(h))
+        });
+    assert!(hi - lo > noise, "bumps of {} m across the field", hi - lo);
+}
+
 fn env(cfg: &QuadrupedConfig) -> QuadrupedEnv {
     let grid = Arc::new(HardGrid::of_kind(
         &cfg.terrain,

@@ -15,6 +15,10 @@ use std::f32::consts::TAU;
 /// A raster cell higher than this over the ground is an obstacle cell, m.
 const OBSTACLE_THRESHOLD: f32 = 0.05;
 
+/// The rough ground's bump lattice, m: legged_gym's `downsampled_scale` (its
+/// `terrain.py`, the rough slopes' `random_uniform_terrain`).
+const BUMP_PITCH: f32 = 0.2;
+
 /// One hard-terrain subfield, in its own coordinates `[0, size]²`.
 #[derive(Clone, Debug)]
 pub struct HardField {
@@ -153,8 +157,10 @@ impl Grid {
     }
 
     /// Three plane waves of the configured wavelength (±50 %) in random directions, of total
-    /// amplitude `elevation`, plus uniform bumps of ±`noise` on cell pairs; zero at the centre
-    /// and blended to level over the central platform.
+    /// amplitude `elevation`, plus bumps: heights uniform in ±`noise` on a lattice of
+    /// `BUMP_PITCH`, interpolated bilinearly between its nodes (legged_gym's
+    /// `random_uniform_terrain` with its `downsampled_scale` of 0.2 m); zero at the centre and
+    /// blended to level over the central platform.
     fn rough(
         &self,
         h: &HardTerrainConfig,
@@ -181,17 +187,28 @@ impl Grid {
                 .sum()
         };
         let at_centre = swell(0.0, 0.0);
-        let coarse = self.n.div_ceil(2);
-        let bumps: Vec<f32> = (0..coarse * coarse)
+        let nodes = (2.0 * self.centre / BUMP_PITCH).ceil() as usize + 1;
+        let lattice: Vec<f32> = (0..nodes * nodes)
             .map(|_| rng.random_range(-1.0..=1.0) * noise)
             .collect();
+        let bump = |x: f32, y: f32| -> f32 {
+            let node = |p: f32| {
+                let u = (p + self.centre) / BUMP_PITCH;
+                let i = (u.floor() as usize).min(nodes - 2);
+                (i, u - i as f32)
+            };
+            let ((i, fx), (j, fy)) = (node(x), node(y));
+            let at = |a: usize, b: usize| lattice[b * nodes + a];
+            let near = at(i, j) + fx * (at(i + 1, j) - at(i, j));
+            let far = at(i, j + 1) + fx * (at(i + 1, j + 1) - at(i, j + 1));
+            near + fy * (far - near)
+        };
         (0..self.n * self.n)
             .map(|k| {
                 let (x, y) = self.at(k);
                 let r = x.abs().max(y.abs());
                 let blend = ((r - h.platform) / h.platform).clamp(0.0, 1.0);
-                let (i, j) = (k % self.n / 2, k / self.n / 2);
-                blend * (swell(x, y) - at_centre + bumps[j * coarse + i])
+                blend * (swell(x, y) - at_centre + bump(x, y))
             })
             .collect()
     }
