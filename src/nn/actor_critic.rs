@@ -29,6 +29,11 @@ pub struct ActorCritic {
     log_std: Param<Tensor<1>>,
 }
 
+/// The learned log σ, ln `std` on each of `actions` components.
+fn log_std(actions: usize, std: f32, device: &Device) -> Param<Tensor<1>> {
+    Param::from_tensor(Tensor::full([actions], std.ln(), device))
+}
+
 /// The policy's distribution over a batch: means `[n, a]` and log standard deviations `[1, a]`.
 pub struct Gaussian {
     pub mean: Tensor<2>,
@@ -46,7 +51,7 @@ impl ActorCritic {
                 device,
             ),
             critic: Mlp::new(observations, &cfg.critic_hidden, 1, cfg.activation, device),
-            log_std: Param::from_tensor(Tensor::full([actions], cfg.init_std.ln(), device)),
+            log_std: log_std(actions, cfg.init_std, device),
         }
     }
 
@@ -77,7 +82,7 @@ impl ActorCritic {
         let actions = self.log_std.val().dims()[0];
         let device = self.log_std.val().device();
         ActorCritic {
-            log_std: Param::from_tensor(Tensor::full([actions], std.ln(), &device)),
+            log_std: log_std(actions, std, &device),
             ..self
         }
     }
