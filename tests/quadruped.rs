@@ -294,10 +294,11 @@ fn terrain_difficulty_grows_with_the_level() {
     let cfg = QuadrupedConfig::shipped();
     let last = cfg.terrain.rows - 1;
     let relief = |kind, level| {
-        let f = HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, level, 5);
-        let h = &f.raster.height;
-        h.iter().cloned().fold(f32::NEG_INFINITY, f32::max)
-            - h.iter().cloned().fold(f32::INFINITY, f32::min)
+        relief(
+            &HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, level, 5)
+                .raster
+                .height,
+        )
     };
     for kind in [
         TerrainKind::StairsUp,
@@ -374,13 +375,14 @@ fn the_hardest_rough_grounds_bumps_are_no_steeper_than_legged_gyms_lattice() {
         steepest <= bound + 1e-4,
         "a step of {steepest} m between neighbouring cells, above the lattice's {bound}"
     );
-    let (lo, hi) = r
-        .height
-        .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
-            (a.min(h), b.max(h))
-        });
-    assert!(hi - lo > noise, "bumps of {} m across the field", hi - lo);
+    let across = relief(&r.height);
+    assert!(across > noise, "bumps of {across} m across the field");
+}
+
+/// The highest height less the lowest, m.
+fn relief(heights: &[f32]) -> f32 {
+    heights.iter().cloned().fold(f32::NEG_INFINITY, f32::max)
+        - heights.iter().cloned().fold(f32::INFINITY, f32::min)
 }
 
 fn env(cfg: &QuadrupedConfig) -> QuadrupedEnv {

@@ -191,12 +191,13 @@ impl Grid {
         let lattice: Vec<f32> = (0..nodes * nodes)
             .map(|_| rng.random_range(-1.0..=1.0) * noise)
             .collect();
+        // The lattice node at or before `p` along an axis, and how far past it (0..1).
+        let node = |p: f32| {
+            let u = (p + self.centre) / BUMP_PITCH;
+            let i = (u.floor() as usize).min(nodes - 2);
+            (i, u - i as f32)
+        };
         let bump = |x: f32, y: f32| -> f32 {
-            let node = |p: f32| {
-                let u = (p + self.centre) / BUMP_PITCH;
-                let i = (u.floor() as usize).min(nodes - 2);
-                (i, u - i as f32)
-            };
             let ((i, fx), (j, fy)) = (node(x), node(y));
             let at = |a: usize, b: usize| lattice[b * nodes + a];
             let near = at(i, j) + fx * (at(i + 1, j) - at(i, j));
