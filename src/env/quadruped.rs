@@ -220,7 +220,7 @@ impl QuadrupedEnv {
         bodies: Bodies,
         rays: bool,
     ) -> Result<Self> {
-        Self::build(cfg, grid, bodies, rays, None)
+        Self::build(cfg, grid, bodies, rays, None, None)
     }
 
     /// One env per trial, each its body at its start, run once: an env whose trial ended
@@ -240,20 +240,14 @@ impl QuadrupedEnv {
             .first()
             .map(|s| s.body.clone())
             .ok_or_else(|| Error::config("--trials", "no trial to run"))?;
-        let mut env = Self::build(&cfg, grid, Bodies::Named(body), rays, task.cloned())?;
-        env.ctx.auto_reset = false;
-        // A trial ends on the protocol's falls, whatever its policy's training file ended.
-        env.ctx.knee_ends = true;
-        let ctx = &env.ctx;
-        env.slots
-            .par_iter_mut()
-            .zip(env.obs.par_chunks_mut(ctx.layout.len))
-            .zip(starts.par_iter())
-            .for_each(|((slot, row), start)| {
-                *slot = Slot::new(ctx, start.stream as usize, 0, Some(start.clone()));
-                slot.observe(ctx, row);
-            });
-        Ok(env)
+        Self::build(
+            &cfg,
+            grid,
+            Bodies::Named(body),
+            rays,
+            task.cloned(),
+            Some(starts),
+        )
     }
 
     /// Training envs of the task `cfg`: random bodies of the size class on the configured
@@ -264,7 +258,7 @@ impl QuadrupedEnv {
         let sim = &cfg.sim;
         let grid = Arc::new(HardGrid::generate(&sim.terrain, &sim.hard_terrain));
         let bodies = Bodies::Sampled(Box::new(sim.ranges().clone()), sim.bodies.layouts.clone());
-        let mut env = Self::build(sim, grid, bodies, rays, Some(cfg.clone()))?;
+        let mut env = Self::build(sim, grid, bodies, rays, Some(cfg.clone()), None)?;
         let ctx = &env.ctx;
         env.slots
             .par_iter_mut()
@@ -276,12 +270,15 @@ impl QuadrupedEnv {
         Ok(env)
     }
 
+    /// The envs of `cfg`, or with `trials` one per trial start, run once and ending on the
+    /// protocol's falls.
     fn build(
         cfg: &QuadrupedConfig,
         grid: Arc<HardGrid>,
         bodies: Bodies,
         rays: bool,
         task: Option<LocoConfig>,
+        trials: Option<&[QuadStart]>,
     ) -> Result<Self> {
         if let Bodies::Sampled(ranges, layouts) = &bodies {
             // A class whose ranges never stand is a configuration error, found before any env.
@@ -295,7 +292,7 @@ impl QuadrupedEnv {
         }
         let s = &cfg.sensors;
         let scan = HeightScan::new(&s.height_scan);
-        let ctx = Context {
+        let mut ctx = Context {
             cfg: cfg.clone(),
             ground: grid.fields.iter().map(ground_colliders).collect(),
             grid,
@@ -318,11 +315,25 @@ impl QuadrupedEnv {
             auto_reset: true,
         };
         let n = cfg.env.num_envs;
-        let levels = (cfg.terrain.initial_level_max + 1).min(ctx.grid.rows);
-        let slots: Vec<Slot> = (0..n)
-            .into_par_iter()
-            .map(|i| Slot::new(&ctx, i, i % levels, None))
-            .collect();
+        let slots: Vec<Slot> = match trials {
+            Some(starts) => {
+                ctx.auto_reset = false;
+                // A trial ends on the protocol's falls, whatever its policy's training file ended.
+                ctx.knee_ends = true;
+                let ctx = &ctx;
+                starts
+                    .par_iter()
+                    .map(|start| Slot::new(ctx, start.stream as usize, 0, Some(start.clone())))
+                    .collect()
+            }
+            None => {
+                let levels = (cfg.terrain.initial_level_max + 1).min(ctx.grid.rows);
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| Slot::new(&ctx, i, i % levels, None))
+                    .collect()
+            }
+        };
         let mut env = QuadrupedEnv {
             obs: vec![0.0; n * ctx.layout.len],
             infos: vec![QuadStepInfo::default(); n],
