@@ -118,13 +118,8 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
     }
     assert!(paid > 240 * n, "{paid} of {} steps paid", 250 * n);
 
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let mut falls = 0;
-    for _ in 0..200 {
-        let wild: Vec<f32> = (0..JOINTS * n)
-            .map(|_| rng.random_range(-4.0..4.0))
-            .collect();
-        TrainEnv::step(&mut env, &wild);
+    flail(&mut env, 200, 3, |env| {
         for (t, i) in env.transitions().iter().zip(env.infos()) {
             assert_eq!(i.fell() || i.blew_up, t.done && !t.success);
             if i.fell() {
@@ -132,26 +127,34 @@ fn standing_is_paid_and_falls_end_episodes_as_failures() {
                 falls += 1;
             }
         }
-    }
+    });
     assert!(falls > 0, "no fall in 200 steps at the action clip");
 }
 
-/// Knee falls seen in `steps` steps of `env` flailing at the action clip (seeded).
-fn knee_falls(env: &mut QuadrupedEnv, steps: usize) -> usize {
+/// `steps` steps of `env` flailing at the action clip (actions uniform in ±4 from `seed`),
+/// `after` called after each.
+fn flail(env: &mut QuadrupedEnv, steps: usize, seed: u64, mut after: impl FnMut(&QuadrupedEnv)) {
     let n = env.num_envs();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-    let mut falls = 0;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     for _ in 0..steps {
         let wild: Vec<f32> = (0..JOINTS * n)
             .map(|_| rng.random_range(-4.0..4.0))
             .collect();
         TrainEnv::step(env, &wild);
+        after(env);
+    }
+}
+
+/// Knee falls seen in `steps` steps of `env` flailing.
+fn knee_falls(env: &mut QuadrupedEnv, steps: usize) -> usize {
+    let mut falls = 0;
+    flail(env, steps, 5, |env| {
         falls += env
             .infos()
             .iter()
             .filter(|i| i.fall == Some(Fall::Knee))
             .count();
-    }
+    });
     falls
 }
 
