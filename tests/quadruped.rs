@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rapier3d::prelude::*;
 use rayon::prelude::*;
 use std::sync::Arc;
-use xnav::config::{QuadEnvConfig, QuadrupedConfig, TerrainKind};
+use xnav::config::{Articulation, QuadEnvConfig, QuadrupedConfig, TerrainKind};
 use xnav::embodiment::{
     named_quadruped, quadruped_from_urdf, sample_quadruped, LegLayout, QuadrupedBody, JOINTS,
 };
@@ -84,6 +84,51 @@ fn go2_stands_under_kp_20_kd_half_and_the_other_named_robots_stand() {
     for name in ["go2", "a1", "anymal_b"] {
         let body = named_quadruped(name).unwrap().body;
         stands(&body, &ground).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+/// The impulse-jointed robot is the multibody's: set to a pose, its joints and feet read it
+/// back, and standing under PD at two solver iterations its base settles within a centimetre
+/// of the multibody's.
+#[test]
+fn impulse_joints_hold_the_same_robot_as_the_multibody() {
+    let cfg = QuadrupedConfig::shipped();
+    assert_eq!(cfg.env.articulation, Articulation::Multibody);
+    let ground = flat(&cfg);
+    let impulse = QuadEnvConfig {
+        articulation: Articulation::Impulse,
+        solver_iterations: 2,
+        ..cfg.env.clone()
+    };
+    for name in ["go2", "anymal_b"] {
+        let body = named_quadruped(name).unwrap().body;
+        let mut bent = body.default_pose;
+        bent[1] += 0.3;
+        bent[5] -= 0.4;
+        bent[9] += 0.2;
+        let mut sim = drop_into(&impulse, &body, &ground, 1.0, 3.0);
+        sim.set_pose(sim.base_pose(), &bent);
+        let q = sim.joint_state().q;
+        for (j, (a, b)) in q.iter().zip(&bent).enumerate() {
+            assert!((a - b).abs() < 1e-4, "{name} joint {j}: read {a}, set {b}");
+        }
+        let base = sim.base_pose();
+        for (leg, f) in body.feet(&bent).iter().enumerate() {
+            let d = (sim.foot_position(leg) - base * *f).length();
+            assert!(d < 1e-4, "{name} foot {leg} is {d} m from its kinematics");
+        }
+        let settle = |env: &QuadEnvConfig| {
+            let mut sim = drop_into(env, &body, &ground, 1.0, 0.0);
+            for _ in 0..150 {
+                sim.step(&body.default_pose);
+            }
+            sim.base_pose().translation.z
+        };
+        let (rigid, jointed) = (settle(&cfg.env), settle(&impulse));
+        assert!(
+            (rigid - jointed).abs() < 0.01,
+            "{name}: the multibody stands at {rigid:.3} m, the impulse joints at {jointed:.3} m"
+        );
     }
 }
 

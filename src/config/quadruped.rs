@@ -33,7 +33,22 @@ pub struct QuadEnvConfig {
     /// touches them; off in files written before the key.
     #[serde(default)]
     pub calf_contacts: bool,
+    /// How the legs are jointed to the base; a multibody in files written before the key.
+    #[serde(default)]
+    pub articulation: Articulation,
     pub seed: u64,
+}
+
+/// How a quadruped's links are jointed.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Articulation {
+    /// One rapier multibody in reduced coordinates (the free base and 12 revolute joints).
+    #[default]
+    Multibody,
+    /// 13 rigid bodies held together by rapier's impulse joints (maximal coordinates), each
+    /// joint's armature added to its child link's inertia about the joint axis.
+    Impulse,
 }
 
 impl QuadEnvConfig {

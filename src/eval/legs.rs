@@ -106,6 +106,7 @@ pub fn protocol_sim(sim: &QuadrupedConfig) -> QuadrupedConfig {
     e.solver_iterations = shipped.env.solver_iterations;
     e.internal_pgs_iterations = shipped.env.internal_pgs_iterations;
     e.calf_contacts = shipped.env.calf_contacts;
+    e.articulation = shipped.env.articulation;
     c
 }
 
@@ -542,7 +543,7 @@ fn pick(walkers: &[&mut LocoPolicy], kind: TerrainKind) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::SubstepMode;
+    use crate::config::{Articulation, SubstepMode};
 
     /// A policy trained at a coarser physics step, or another control step, is evaluated at
     /// the shipped file's physics dt, substep mode and solver, at its own control step.
@@ -555,6 +556,7 @@ mod tests {
         trained.env.solver_iterations = 3;
         trained.env.internal_pgs_iterations = 1;
         trained.env.calf_contacts = !shipped.env.calf_contacts;
+        trained.env.articulation = Articulation::Impulse;
         trained.env.control_dt = 2.0 * shipped.env.control_dt;
         let sim = protocol_sim(&trained);
         assert_eq!(sim.env.control_dt, trained.env.control_dt);
@@ -567,5 +569,6 @@ mod tests {
             shipped.env.internal_pgs_iterations
         );
         assert_eq!(sim.env.calf_contacts, shipped.env.calf_contacts);
+        assert_eq!(sim.env.articulation, shipped.env.articulation);
     }
 }

@@ -1,6 +1,7 @@
-//! One quadruped in its own rapier world: a multibody of the base (a free root) and four
-//! hip–thigh–calf chains in reduced coordinates, contact spheres for feet, a box for the base
-//! and, where `calf_contacts` is set, a capsule along each calf.
+//! One quadruped in its own rapier world: the base and four hip–thigh–calf chains, jointed as
+//! one multibody in reduced coordinates (a free root) or by impulse joints between 13 rigid
+//! bodies (`env.articulation`), contact spheres for feet, a box for the base and, where
+//! `calf_contacts` is set, a capsule along each calf.
 //!
 //! Each joint is a force-based rapier motor, τ = Kp(a − q) − Kd q̇ solved implicitly in every
 //! solver substep (paper eq. 2; MuJoCo's `<position>` actuator), its force capped by a DC-motor
@@ -8,7 +9,7 @@
 //! driving (Isaac Lab's `DCMotor`).
 
 use super::world::body_groups;
-use crate::config::{QuadEnvConfig, SubstepMode};
+use crate::config::{Articulation, QuadEnvConfig, SubstepMode};
 use crate::embodiment::{Leg, QuadrupedBody, JOINTS, LEGS};
 use rapier3d::prelude::*;
 use std::sync::Arc;
@@ -69,12 +70,29 @@ pub struct JointState {
     pub qd: [f32; JOINTS],
 }
 
+/// The joints of a body's legs.
+#[derive(Clone, Copy)]
+enum Joints {
+    /// The first hip's joint: the handle by which rapier finds the multibody.
+    Multibody(MultibodyJointHandle),
+    /// Leg-major, each joint with the link it moves.
+    Impulse([(ImpulseJointHandle, RigidBodyHandle); JOINTS]),
+}
+
+/// Joint `j`'s axis in its parent link's frame (hip abduction about x, thigh and knee about y).
+fn joint_axis(j: usize) -> Vector {
+    if j.is_multiple_of(3) {
+        Vector::X
+    } else {
+        Vector::Y
+    }
+}
+
 /// One environment's quadruped physics.
 pub struct QuadrupedSim {
     world: PhysicsWorld,
     base: RigidBodyHandle,
-    /// The first hip's joint: the handle by which rapier finds the multibody.
-    first_joint: MultibodyJointHandle,
+    joints: Joints,
     calves: [RigidBodyHandle; LEGS],
     body: Arc<QuadrupedBody>,
     kp: f32,
@@ -143,17 +161,22 @@ impl QuadrupedSim {
             body.kd * dynamics.gain_factor,
         );
         let mut first_joint = None;
+        let mut impulse = Vec::with_capacity(JOINTS);
         let mut calves = Vec::with_capacity(LEGS);
         for (i, leg) in body.legs.iter().enumerate() {
             let zero = leg.chain([0.0; 3]).0;
             let offsets = [leg.hip, leg.thigh, leg.knee];
-            let axes = [Vector::X, Vector::Y, Vector::Y];
             let mut parent = base;
             for k in 0..3 {
                 let at = pose * Pose::from_translation(zero[k]);
-                let child = link(&mut world, &leg.links[k], at);
                 let j = 3 * i + k;
-                let joint = RevoluteJointBuilder::new(axes[k])
+                let mut inertial = leg.links[k];
+                if env.articulation == Articulation::Impulse {
+                    // The rotor's inertia, which a multibody adds to the joint coordinate.
+                    inertial.inertia += joint_axis(j) * ARMATURE;
+                }
+                let child = link(&mut world, &inertial, at);
+                let joint = RevoluteJointBuilder::new(joint_axis(j))
                     .local_anchor1(offsets[k])
                     .local_anchor2(Vector::ZERO)
                     .limits(body.limits[j])
@@ -161,10 +184,17 @@ impl QuadrupedSim {
                     .motor_position(q[j], kp, kd)
                     .motor_max_force(body.torque_limit[j])
                     .contacts_enabled(false);
-                let h = world
-                    .insert_multibody_joint(parent, child, joint)
-                    .expect("a leg chain is a tree");
-                first_joint.get_or_insert(h);
+                match env.articulation {
+                    Articulation::Multibody => {
+                        let h = world
+                            .insert_multibody_joint(parent, child, joint)
+                            .expect("a leg chain is a tree");
+                        first_joint.get_or_insert(h);
+                    }
+                    Articulation::Impulse => {
+                        impulse.push((world.insert_impulse_joint(parent, child, joint), child));
+                    }
+                }
                 parent = child;
             }
             let foot = ColliderBuilder::ball(body.foot_radius).translation(leg.foot);
@@ -178,7 +208,10 @@ impl QuadrupedSim {
         let mut sim = QuadrupedSim {
             world,
             base,
-            first_joint: first_joint.expect("a body has legs"),
+            joints: match first_joint {
+                Some(h) => Joints::Multibody(h),
+                None => Joints::Impulse(impulse.try_into().expect("12 joints")),
+            },
             calves: calves.try_into().expect("4 calves"),
             body,
             kp,
@@ -192,8 +225,12 @@ impl QuadrupedSim {
         sim
     }
 
+    /// The multibody's joint damping and armature (impulse joints have neither: their
+    /// armature is in the links' inertia).
     fn set_joint_damping(&mut self) {
-        let mb = self.multibody_mut();
+        let Some(mb) = self.multibody_mut() else {
+            return;
+        };
         let n = mb.ndofs();
         // The free root (6 dofs) is undamped; every joint gets the same small damping.
         for k in 0..n {
@@ -203,30 +240,77 @@ impl QuadrupedSim {
         }
     }
 
-    fn multibody(&self) -> &Multibody {
-        self.world
+    /// The body's multibody, if it is one.
+    fn multibody(&self) -> Option<&Multibody> {
+        let Joints::Multibody(h) = self.joints else {
+            return None;
+        };
+        let (mb, _) = self
+            .world
             .multibody_joints
-            .get(self.first_joint)
-            .expect("the body's multibody exists")
-            .0
+            .get(h)
+            .expect("the body's multibody exists");
+        Some(mb)
     }
 
-    fn multibody_mut(&mut self) -> &mut Multibody {
-        self.world
+    /// The body's multibody, if it is one, to change.
+    fn multibody_mut(&mut self) -> Option<&mut Multibody> {
+        let Joints::Multibody(h) = self.joints else {
+            return None;
+        };
+        let (mb, _) = self
+            .world
             .multibody_joints
-            .get_mut(self.first_joint)
-            .expect("the body's multibody exists")
-            .0
+            .get_mut(h)
+            .expect("the body's multibody exists");
+        Some(mb)
+    }
+
+    /// The link before joint `j` in its leg (the base before each hip).
+    fn parent(
+        &self,
+        links: &[(ImpulseJointHandle, RigidBodyHandle); JOINTS],
+        j: usize,
+    ) -> RigidBodyHandle {
+        if j.is_multiple_of(3) {
+            self.base
+        } else {
+            links[j - 1].1
+        }
     }
 
     /// Puts the base at `pose` and the joints at `q`, everything at rest.
     pub fn set_pose(&mut self, pose: Pose, q: &[f32; JOINTS]) {
         let now = self.joint_state().q;
+        let base = self.base;
         let w = &mut self.world;
-        w.bodies[self.base].set_position(pose, true);
+        w.bodies[base].set_position(pose, true);
+        let h = match &self.joints {
+            Joints::Multibody(h) => *h,
+            Joints::Impulse(links) => {
+                // Forward kinematics: each link at its parent times its joint's anchor and
+                // rotation (every link's frame is its parent's at zero angles).
+                for (i, leg) in self.body.legs.iter().enumerate() {
+                    let mut at = pose;
+                    for (k, offset) in [leg.hip, leg.thigh, leg.knee].into_iter().enumerate() {
+                        let j = 3 * i + k;
+                        let turn = Rotation::from_axis_angle(joint_axis(j), q[j]);
+                        at *= Pose::from_parts(offset, turn);
+                        let rb = &mut w.bodies[links[j].1];
+                        rb.set_position(at, true);
+                        rb.set_linvel(Vector::ZERO, true);
+                        rb.set_angvel(Vector::ZERO, true);
+                    }
+                }
+                let rb = &mut w.bodies[base];
+                rb.set_linvel(Vector::ZERO, true);
+                rb.set_angvel(Vector::ZERO, true);
+                return;
+            }
+        };
         let (mb, _) = w
             .multibody_joints
-            .get_mut(self.first_joint)
+            .get_mut(h)
             .expect("the body's multibody exists");
         let mut delta = vec![0.0; mb.ndofs()];
         for j in 0..JOINTS {
@@ -268,12 +352,23 @@ impl QuadrupedSim {
             cap
         });
         self.torques = torques;
-        let mb = self.multibody_mut();
+        let joints = self.joints;
         for (j, (&target, &cap)) in a.iter().zip(&caps).enumerate() {
-            let link = mb.link_mut(j + 1).expect("12 links");
-            link.joint
-                .data
-                .set_motor_position(JointAxis::AngX, target, kp, kd)
+            let data = match joints {
+                Joints::Multibody(_) => {
+                    let mb = self.multibody_mut().expect("a multibody");
+                    &mut mb.link_mut(j + 1).expect("12 links").joint.data
+                }
+                Joints::Impulse(links) => {
+                    &mut self
+                        .world
+                        .impulse_joints
+                        .get_mut(links[j].0, false)
+                        .expect("12 joints")
+                        .data
+                }
+            };
+            data.set_motor_position(JointAxis::AngX, target, kp, kd)
                 .set_motor_max_force(JointAxis::AngX, cap);
         }
         let n = match self.mode {
@@ -287,12 +382,29 @@ impl QuadrupedSim {
 
     /// Joint angles and velocities now.
     pub fn joint_state(&self) -> JointState {
-        let mb = self.multibody();
         let mut s = JointState::default();
-        for j in 0..JOINTS {
-            let link = mb.link(j + 1).expect("12 links");
-            s.q[j] = link.joint().coords()[3];
-            s.qd[j] = mb.joint_velocity(link)[0];
+        match &self.joints {
+            Joints::Multibody(_) => {
+                let mb = self.multibody().expect("a multibody");
+                for j in 0..JOINTS {
+                    let link = mb.link(j + 1).expect("12 links");
+                    s.q[j] = link.joint().coords()[3];
+                    s.qd[j] = mb.joint_velocity(link)[0];
+                }
+            }
+            Joints::Impulse(links) => {
+                for j in 0..JOINTS {
+                    let parent = &self.world.bodies[self.parent(links, j)];
+                    let child = &self.world.bodies[links[j].1];
+                    let (p, c) = (parent.position().rotation, child.position().rotation);
+                    // The child's turn in its parent's frame, about the joint's axis.
+                    let turn = p.inverse() * c;
+                    let turn = if turn.w < 0.0 { -turn } else { turn };
+                    let axis = joint_axis(j);
+                    s.q[j] = 2.0 * turn.xyz().dot(axis).atan2(turn.w);
+                    s.qd[j] = (child.angvel() - parent.angvel()).dot(p * axis);
+                }
+            }
         }
         s
     }
@@ -310,7 +422,11 @@ impl QuadrupedSim {
 
     /// Adds `dv` to the base's velocity (a push, legged_gym's `_push_robots`).
     pub fn push(&mut self, dv: Vector) {
-        let mb = self.multibody_mut();
+        let Some(mb) = self.multibody_mut() else {
+            let rb = &mut self.world.bodies[self.base];
+            rb.set_linvel(rb.linvel() + dv, true);
+            return;
+        };
         let mut v = mb.generalized_velocity_mut();
         // The root's generalized velocity is its linear velocity, then its angular velocity.
         v[0] += dv.x;
