@@ -302,20 +302,30 @@ fn knees_bend_backward_on_fe_bodies_and_forward_on_the_febk_hind_legs() {
     }
 }
 
+/// A world holding `field`'s ground colliders alone, ready for ray casts.
+fn ground_world(field: &HardField) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    for c in ground_colliders(field) {
+        world.insert_collider(c, None);
+    }
+    world.detect_collisions(&(), &());
+    world
+}
+
 #[test]
 fn the_heightfield_is_where_its_raster_says() {
-    let cfg = QuadrupedConfig::shipped();
-    for kind in [
-        TerrainKind::Rough,
-        TerrainKind::StairsUp,
-        TerrainKind::Blocks,
+    let mut cfg = QuadrupedConfig::shipped();
+    assert!(!cfg.hard_terrain.vertical_edges);
+    for (kind, vertical_edges) in [
+        (TerrainKind::Rough, false),
+        (TerrainKind::StairsUp, false),
+        (TerrainKind::Blocks, false),
+        (TerrainKind::StairsUp, true),
+        (TerrainKind::Blocks, true),
     ] {
+        cfg.hard_terrain.vertical_edges = vertical_edges;
         let field = HardField::generate(&cfg.terrain, &cfg.hard_terrain, kind, 6, 11);
-        let mut world = PhysicsWorld::new();
-        for c in ground_colliders(&field) {
-            world.insert_collider(c, None);
-        }
-        world.detect_collisions(&(), &());
+        let world = ground_world(&field);
         let qp = world.query_pipeline();
         let r = &field.raster;
         // Cell centres are the heightfield's vertices; the rays pass just beside them (parry's
@@ -332,6 +342,54 @@ fn the_heightfield_is_where_its_raster_says() {
             );
         }
     }
+}
+
+/// With `vertical_edges` a riser is a wall where the raster steps, between two cells; on
+/// the heightfield it ramps from one cell centre to the next, so a ray just under a tread's
+/// nose meets the riser most of a half-cell past the raster's edge.
+#[test]
+fn vertical_edges_put_each_riser_where_its_raster_steps() {
+    let mut cfg = QuadrupedConfig::shipped();
+    let riser_hit = |cfg: &QuadrupedConfig| {
+        let field = HardField::generate(
+            &cfg.terrain,
+            &cfg.hard_terrain,
+            TerrainKind::StairsUp,
+            6,
+            11,
+        );
+        let r = &field.raster;
+        let c = 0.5 * r.size();
+        // The first riser out from the pit's platform, along +x at y = c.
+        let floor = r.height_at(c, c);
+        let cell = (0..r.n)
+            .map(|i| (i as f32 + 0.5) * r.cell)
+            .find(|&x| x > c && r.height_at(x, c) > floor)
+            .expect("a riser");
+        let edge = cell - 0.5 * r.cell;
+        let rise = r.height_at(cell, c) - floor;
+        let world = ground_world(&field);
+        let ray = Ray::new(
+            Vector::new(c, c + 0.013, floor + 0.9 * rise),
+            Vector::new(1.0, 0.0, 0.0),
+        );
+        let (_, toi) = world
+            .query_pipeline()
+            .cast_ray(&ray, 10.0, true)
+            .expect("the riser is ahead");
+        c + toi - edge
+    };
+    let ramp = riser_hit(&cfg);
+    cfg.hard_terrain.vertical_edges = true;
+    let wall = riser_hit(&cfg);
+    assert!(
+        wall.abs() < 1e-3,
+        "the wall is {wall} m past the raster's edge"
+    );
+    assert!(
+        ramp > 0.3 * cfg.terrain.cell,
+        "the ramp is {ramp} m past the raster's edge"
+    );
 }
 
 #[test]

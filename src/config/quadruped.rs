@@ -214,6 +214,11 @@ pub struct HardTerrainConfig {
     pub rough_noise: [f32; 2],
     pub rough_elevation: [f32; 2],
     pub rough_wavelength: f32,
+    /// Whether physics builds stairs and blocks as the raster's flat-topped columns, every
+    /// riser and block edge a vertical wall, instead of the heightfield whose steps ramp over
+    /// one cell; false in files written before the key.
+    #[serde(default)]
+    pub vertical_edges: bool,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -30,6 +30,9 @@ pub struct HardField {
     /// Heights of everything (ground and obstacles); the distance field measures from the
     /// obstacles only.
     pub raster: Raster,
+    /// Whether physics builds it as its raster's columns (stairs and blocks, where the file's
+    /// `vertical_edges` asks for it), with vertical walls between them.
+    pub columns: bool,
 }
 
 impl HardField {
@@ -74,6 +77,11 @@ impl HardField {
         HardField {
             kind,
             level,
+            columns: h.vertical_edges
+                && matches!(
+                    kind,
+                    TerrainKind::StairsUp | TerrainKind::StairsDown | TerrainKind::Blocks
+                ),
             obstacles: if level_ground { obstacles } else { Vec::new() },
             raster: Raster {
                 height,
