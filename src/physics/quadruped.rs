@@ -288,16 +288,12 @@ impl QuadrupedSim {
         let h = match &self.joints {
             Joints::Multibody(h) => *h,
             Joints::Impulse(links) => {
-                // Forward kinematics: each link at its parent times its joint's anchor and
-                // rotation (every link's frame is its parent's at zero angles).
+                // Each link where the leg's kinematics put it (its frame is at its joint).
                 for (i, leg) in self.body.legs.iter().enumerate() {
-                    let mut at = pose;
-                    for (k, offset) in [leg.hip, leg.thigh, leg.knee].into_iter().enumerate() {
-                        let j = 3 * i + k;
-                        let turn = Rotation::from_axis_angle(joint_axis(j), q[j]);
-                        at *= Pose::from_parts(offset, turn);
-                        let rb = &mut w.bodies[links[j].1];
-                        rb.set_position(at, true);
+                    let (points, turns) = leg.chain(QuadrupedBody::leg_angles(q, i));
+                    for k in 0..3 {
+                        let rb = &mut w.bodies[links[3 * i + k].1];
+                        rb.set_position(pose * Pose::from_parts(points[k], turns[k]), true);
                         rb.set_linvel(Vector::ZERO, true);
                         rb.set_angvel(Vector::ZERO, true);
                     }
@@ -352,24 +348,23 @@ impl QuadrupedSim {
             cap
         });
         self.torques = torques;
-        let joints = self.joints;
-        for (j, (&target, &cap)) in a.iter().zip(&caps).enumerate() {
-            let data = match joints {
-                Joints::Multibody(_) => {
-                    let mb = self.multibody_mut().expect("a multibody");
-                    &mut mb.link_mut(j + 1).expect("12 links").joint.data
+        let motor = |data: &mut GenericJoint, j: usize| {
+            data.set_motor_position(JointAxis::AngX, a[j], kp, kd)
+                .set_motor_max_force(JointAxis::AngX, caps[j]);
+        };
+        match self.joints {
+            Joints::Multibody(_) => {
+                let mb = self.multibody_mut().expect("a multibody");
+                for j in 0..JOINTS {
+                    motor(&mut mb.link_mut(j + 1).expect("12 links").joint.data, j);
                 }
-                Joints::Impulse(links) => {
-                    &mut self
-                        .world
-                        .impulse_joints
-                        .get_mut(links[j].0, false)
-                        .expect("12 joints")
-                        .data
+            }
+            Joints::Impulse(links) => {
+                for (j, &(h, _)) in links.iter().enumerate() {
+                    let joint = self.world.impulse_joints.get_mut(h, false);
+                    motor(&mut joint.expect("12 joints").data, j);
                 }
-            };
-            data.set_motor_position(JointAxis::AngX, target, kp, kd)
-                .set_motor_max_force(JointAxis::AngX, cap);
+            }
         }
         let n = match self.mode {
             SubstepMode::Steps => self.substeps,
