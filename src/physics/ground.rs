@@ -7,7 +7,7 @@
 //! clones, which share the shapes' data.
 
 use super::world::{ground_groups, obstacle_collider};
-use crate::terrain::{HardField, Raster};
+use crate::terrain::{HardField, Raster, Surface};
 use rapier3d::parry::shape::HeightFieldFlags;
 use rapier3d::parry::utils::Array2;
 use rapier3d::prelude::*;
@@ -20,20 +20,19 @@ const GROUND_FRICTION: f32 = 3.0;
 /// The colliders of `field`, in its coordinates.
 pub fn ground_colliders(field: &HardField) -> Vec<Collider> {
     let r = &field.raster;
-    if !field.is_heightfield() {
-        let floor = ColliderBuilder::new(SharedShape::halfspace(Vector::Z))
-            .friction(GROUND_FRICTION)
-            .collision_groups(ground_groups())
-            .build();
-        return std::iter::once(floor)
+    match field.surface {
+        Surface::Plane => std::iter::once(ground(SharedShape::halfspace(Vector::Z)).build())
             .chain(field.obstacles.iter().map(obstacle_collider))
-            .collect();
+            .collect(),
+        Surface::Heightfield => vec![heightfield(r)],
+        Surface::Columns => vec![ground(SharedShape::compound(columns(r))).build()],
     }
-    if field.columns {
-        return vec![ground(SharedShape::compound(columns(r))).build()];
-    }
-    // A parry heightfield is y-up with rows along z; turned +90° about x its rows run along
-    // −y, so row i holds raster row n − 1 − i. Its vertices are the raster's cell centres.
+}
+
+/// The raster as a parry heightfield. One is y-up with rows along z; turned +90° about x its
+/// rows run along −y, so row i holds raster row n − 1 − i. Its vertices are the raster's cell
+/// centres.
+fn heightfield(r: &Raster) -> Collider {
     let n = r.n;
     // Column-major: entry (i, col) at i + col·n.
     let data = (0..n * n)
@@ -47,10 +46,10 @@ pub fn ground_colliders(field: &HardField) -> Vec<Collider> {
         Vector::new(span, 1.0, span),
         HeightFieldFlags::FIX_INTERNAL_EDGES,
     );
-    vec![ground(shape)
+    ground(shape)
         .translation(Vector::new(centre, centre, 0.0))
         .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0))
-        .build()]
+        .build()
 }
 
 /// A ground collider of `shape`.

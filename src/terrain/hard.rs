@@ -30,9 +30,20 @@ pub struct HardField {
     /// Heights of everything (ground and obstacles); the distance field measures from the
     /// obstacles only.
     pub raster: Raster,
-    /// Whether physics builds it as its raster's columns (stairs and blocks, where the file's
-    /// `vertical_edges` asks for it), with vertical walls between them.
-    pub columns: bool,
+    /// How physics builds its ground.
+    pub surface: Surface,
+}
+
+/// The collider a subfield's ground is built as (`physics::ground`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Surface {
+    /// Level ground: a half-space, each obstacle its own collider.
+    Plane,
+    /// A heightfield whose vertices are the raster's cell centres, so a step ramps over one cell.
+    Heightfield,
+    /// The raster's flat-topped columns, vertical walls between them (stairs and blocks where
+    /// the file's `vertical_edges` asks for it).
+    Columns,
 }
 
 impl HardField {
@@ -77,11 +88,15 @@ impl HardField {
         HardField {
             kind,
             level,
-            columns: h.vertical_edges
-                && matches!(
-                    kind,
-                    TerrainKind::StairsUp | TerrainKind::StairsDown | TerrainKind::Blocks
-                ),
+            surface: match kind {
+                _ if level_ground => Surface::Plane,
+                TerrainKind::StairsUp | TerrainKind::StairsDown | TerrainKind::Blocks
+                    if h.vertical_edges =>
+                {
+                    Surface::Columns
+                }
+                _ => Surface::Heightfield,
+            },
             obstacles: if level_ground { obstacles } else { Vec::new() },
             raster: Raster {
                 height,
@@ -93,12 +108,6 @@ impl HardField {
                 ..on_obstacles
             },
         }
-    }
-
-    /// Whether physics should build this field as a heightfield (else a half-space with the
-    /// obstacles' colliders).
-    pub fn is_heightfield(&self) -> bool {
-        !is_level(self.kind)
     }
 
     /// Ground height at the subfield's centre, where bodies start.

@@ -15,7 +15,7 @@ mod route;
 pub use edt::squared_edt;
 pub use generate::difficulty;
 pub use grid_path::{grid_astar, grid_cell, MOVES};
-pub use hard::{HardField, HardGrid};
+pub use hard::{HardField, HardGrid, Surface};
 pub use obstacle::{Obstacle, ObstacleShape};
 pub use raster::{square_cell, Raster, NO_OWNER};
 pub use route::{RouteField, RouteHint};
