@@ -115,6 +115,12 @@ pub struct CommandConfig {
     /// Lab's `rel_standing_envs`). Absent in the files of the first locomotion runs: 0.
     #[serde(default)]
     pub standing_share: f32,
+    /// legged_gym's `heading_command`: with each command a world heading is drawn in this range
+    /// (rad), and every step the yaw-rate command is `HEADING_GAIN` × the heading error within
+    /// `ang_vel_z` (`task::locomotion::heading_rate`), so a perfect tracker turns once and walks
+    /// straight; absent (as in every file before the key): the yaw rate is drawn directly.
+    #[serde(default)]
+    pub heading: Option<[f32; 2]>,
     /// The policy's actions are clipped to ± this before `default + scale × action`.
     pub action_clip: f32,
 }
@@ -224,6 +230,10 @@ impl Validate for LocoConfig {
         c.within("command.resample_s", m.resample_s, 0.1, 600.0);
         c.within("command.zero_below", m.zero_below, 0.0, 1.0);
         c.within("command.standing_share", m.standing_share, 0.0, 1.0);
+        if let Some(h) = m.heading {
+            let pi = std::f32::consts::PI;
+            c.range("command.heading", h, -pi, pi);
+        }
         c.within("command.action_clip", m.action_clip, 0.1, 100.0);
         let r = &self.reward;
         c.within("reward.tracking_sigma", r.tracking_sigma, 0.01, 10.0);

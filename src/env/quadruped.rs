@@ -19,7 +19,7 @@
 //! the route command, and the promote/demote curriculum of §IV-A5.
 
 use super::{TrainEnv, Transition};
-use crate::config::{LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges};
+use crate::config::{CommandConfig, LocoConfig, QuadNavConfig, QuadrupedConfig, QuadrupedRanges};
 use crate::embodiment::{sample_quadruped, uniform, LegLayout, QuadrupedBody, JOINTS, LEGS};
 use crate::error::{Error, Result};
 use crate::eval::FreeMap;
@@ -28,7 +28,8 @@ use crate::physics::{ground_colliders, Dynamics, QuadrupedSim};
 use crate::sensors::{fast_rays, jitter, quadruped_proprio, HeightScan, QuadNoise};
 use crate::task::curriculum;
 use crate::task::locomotion::{
-    next_level, reward, sample_command, terrain_column, terrain_row, CommandedPose, LocoState,
+    heading_rate, next_level, reward, sample_command, sample_heading, terrain_column, terrain_row,
+    CommandedPose, LocoState,
 };
 use crate::task::quad_nav::route_command;
 use crate::task::reward::{rest_of_goal, StepState, Terms};
@@ -153,6 +154,8 @@ struct Slot {
     action: [f32; JOINTS],
     /// The velocity command (v_x, v_y, ω_z), base frame.
     command: [f32; 3],
+    /// The world heading of a heading command (`command.heading`), which sets ω_z each step.
+    heading: Option<f32>,
     /// Where the episode began (x, y), and where its commands asked the body to be.
     start: (f32, f32),
     commanded: CommandedPose,
@@ -404,6 +407,7 @@ impl QuadrupedEnv {
     pub fn set_command(&mut self, i: usize, command: [f32; 3]) {
         let n = self.ctx.layout.len;
         self.slots[i].command = command;
+        self.slots[i].heading = None;
         let at = self.ctx.layout.command.start;
         self.obs[i * n + at..i * n + at + 3].copy_from_slice(&command);
     }
@@ -490,6 +494,7 @@ impl Slot {
             targets: [[0.0; JOINTS]; MAX_DELAY + 1],
             action: [0.0; JOINTS],
             command: [0.0; 3],
+            heading: None,
             start: (0.0, 0.0),
             commanded: CommandedPose::default(),
             air_time: [0.0; LEGS],
@@ -586,7 +591,7 @@ impl Slot {
         self.qd_last = [0.0; JOINTS];
         self.tracking_sum = 0.0;
         if let Some(task) = &ctx.task {
-            self.command = sample_command(&task.command, &mut self.rng);
+            self.draw_command(&task.command);
             if let Some(nav) = &task.navigation {
                 self.nav.goal_share = 0.0;
                 self.begin_navigation(ctx, nav, self.start);
@@ -764,8 +769,27 @@ impl Slot {
                 .round()
                 .max(1.0) as u32;
             if self.steps.is_multiple_of(every) {
-                self.command = sample_command(&task.command, &mut self.rng);
+                self.draw_command(&task.command);
             }
+            self.steer(&task.command);
+        }
+    }
+
+    /// Draws a velocity command of the task and, where the file has a heading range, its
+    /// heading, and steers toward it.
+    fn draw_command(&mut self, cfg: &CommandConfig) {
+        self.command = sample_command(cfg, &mut self.rng);
+        self.heading = sample_heading(cfg, self.command, &mut self.rng);
+        self.steer(cfg);
+    }
+
+    /// Under a heading command, the yaw-rate command toward its heading from the body's
+    /// heading now (legged_gym recomputes it after every physics step, before the reward and
+    /// the observation, as here: the next step's reward tracks the rate the policy was shown).
+    fn steer(&mut self, cfg: &CommandConfig) {
+        if let Some(h) = self.heading {
+            let (_, _, yaw) = self.planar_pose();
+            self.command[2] = heading_rate(h, yaw, cfg.ang_vel_z);
         }
     }
 

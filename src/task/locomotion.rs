@@ -7,6 +7,7 @@
 use super::curriculum::uniform_level;
 use crate::config::{CommandConfig, LocoCurriculumConfig, LocoRewardConfig};
 use crate::embodiment::{uniform, JOINTS, LEGS};
+use crate::policy::wrap_angle;
 use rand::Rng;
 
 /// One control step of one quadruped, as the reward reads it. Velocities and gravity are in
@@ -238,6 +239,26 @@ pub fn sample_command(cfg: &CommandConfig, rng: &mut impl Rng) -> [f32; 3] {
     c
 }
 
+/// legged_gym's heading gain: the yaw-rate command per radian of heading error, 1/s
+/// (`_post_physics_step_callback`: `0.5 * wrap_to_pi(heading - yaw)`).
+pub const HEADING_GAIN: f32 = 0.5;
+
+/// The world heading a command of `command.heading` walks toward (legged_gym's
+/// `commands[:, 3]`), drawn after `command`; none where the file has no heading range or the
+/// command is to stand still. No draw is made without the range, so a file without it keeps
+/// its random streams.
+pub fn sample_heading(cfg: &CommandConfig, command: [f32; 3], rng: &mut impl Rng) -> Option<f32> {
+    let range = cfg.heading?;
+    let heading = uniform(rng, range);
+    (command != [0.0; 3]).then_some(heading)
+}
+
+/// The yaw-rate command of a heading command: `HEADING_GAIN` × the heading error `target −
+/// yaw` wrapped to [−π, π), within `ang_vel_z` (legged_gym clips it to ±1 rad/s).
+pub fn heading_rate(target: f32, yaw: f32, ang_vel_z: [f32; 2]) -> f32 {
+    (HEADING_GAIN * wrap_angle(target - yaw)).clamp(ang_vel_z[0], ang_vel_z[1])
+}
+
 /// Where a body that followed its velocity commands exactly would stand: the base-frame
 /// command (v_x, v_y, ω_z) integrated from the episode's start pose. legged_gym's curriculum
 /// demotes a body that walked less than half of |v| · T from its start; under its heading
@@ -377,6 +398,40 @@ mod tests {
         assert!(turning);
         cfg.standing_share = 0.0;
         assert!((0..1000).all(|_| sample_command(&cfg, &mut rng)[2] != 0.0));
+    }
+
+    /// A heading command turns the short way at half a radian per second per radian of
+    /// error, within the yaw-rate range; a body that tracks it ends facing its heading and
+    /// walks straight there. Without the range no heading is drawn and the stream is as it was.
+    #[test]
+    fn heading_commands_turn_the_short_way_and_then_walk_straight() {
+        use rand::SeedableRng;
+        use std::f32::consts::PI;
+        let range = [-1.0, 1.0];
+        assert!((heading_rate(0.4, 0.0, range) - 0.2).abs() < 1e-6);
+        assert!((heading_rate(-2.5, 2.5, range) - 0.5 * (2.0 * PI - 5.0)).abs() < 1e-5);
+        assert!((heading_rate(PI - 0.1, -PI + 0.1, range) + 0.1).abs() < 1e-5);
+        assert_eq!(heading_rate(3.0, 0.0, range), 1.0);
+        let mut pose = CommandedPose::default();
+        for _ in 0..1000 {
+            let w = heading_rate(1.0, pose.yaw, range);
+            pose.advance([0.5, 0.0, w], 0.02);
+        }
+        assert!((pose.yaw - 1.0).abs() < 1e-3, "{}", pose.yaw);
+        let mut cfg = crate::config::parse::<LocoConfig>(
+            include_str!("../../configs/quad_loco_small.toml"),
+            std::path::Path::new("configs/quad_loco_small.toml"),
+        )
+        .unwrap()
+        .command;
+        let mut a = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut b = a.clone();
+        assert_eq!(sample_heading(&cfg, [0.5, 0.0, 0.0], &mut a), None);
+        assert_eq!(a.random::<u64>(), b.random::<u64>());
+        cfg.heading = Some([-PI, PI]);
+        let h = sample_heading(&cfg, [0.5, 0.0, 0.0], &mut a);
+        assert!(h.is_some_and(|h| (-PI..=PI).contains(&h)), "{h:?}");
+        assert_eq!(sample_heading(&cfg, [0.0; 3], &mut a), None);
     }
 
     /// A body that does what it is told earns both tracking kernels in full; one that walks
