@@ -93,37 +93,49 @@ fn a_bad_quadruped_config_names_its_file_and_key() {
     one_line_error(&err, &[path.to_str().unwrap(), "small.kp = 0.0", "0.1"]);
 }
 
-/// The knees' margin divides their clearance, so a zero margin is refused by its key.
+/// A bad locomotion key is refused by its key before anything is written: the knees' margin,
+/// which divides their clearance, at zero, and a heading range past ±π.
 #[test]
-fn a_zero_knee_margin_is_refused_by_its_key() {
+fn bad_locomotion_keys_are_refused_by_their_key() {
     let shipped = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/configs/quad_loco_small.toml"
     ))
     .unwrap();
-    let bad = shipped.replacen(
-        "\n[curriculum]",
-        "\n[reward.knee_clearance]\nweight = -2.0\nheight = 0.0\n\n[curriculum]",
-        1,
-    );
-    assert_ne!(bad, shipped);
-    let path = scratch("knee.toml");
-    std::fs::write(&path, bad).unwrap();
-    let out = scratch("knee_run");
-    let (code, _, err) = xnav(&[
-        "train-expert",
-        "--config",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--iterations",
-        "1",
-        "--num-envs",
-        "2",
-    ]);
-    assert_eq!(code, 2, "{err}");
-    one_line_error(&err, &["reward.knee_clearance.height = 0.0", "0.01"]);
-    assert!(!out.join("checkpoints").exists());
+    for (name, from, to, must_name) in [
+        (
+            "knee",
+            "\n[curriculum]",
+            "\n[reward.knee_clearance]\nweight = -2.0\nheight = 0.0\n\n[curriculum]",
+            ["reward.knee_clearance.height = 0.0", "0.01"],
+        ),
+        (
+            "heading",
+            "\naction_clip",
+            "\nheading = [-4.0, 0.0]\naction_clip",
+            ["command.heading = [-4.0, 0.0]", "3.14159"],
+        ),
+    ] {
+        let bad = shipped.replacen(from, to, 1);
+        assert_ne!(bad, shipped, "{name}");
+        let path = scratch(&format!("{name}.toml"));
+        std::fs::write(&path, bad).unwrap();
+        let out = scratch(&format!("{name}_run"));
+        let (code, _, err) = xnav(&[
+            "train-expert",
+            "--config",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--iterations",
+            "1",
+            "--num-envs",
+            "2",
+        ]);
+        assert_eq!(code, 2, "{name}: {err}");
+        one_line_error(&err, &must_name);
+        assert!(!out.join("checkpoints").exists(), "{name}");
+    }
 }
 
 #[test]
