@@ -263,8 +263,9 @@ fn quadruped_eval_runs_dwa_through_a_locomotion_policy_and_counts_falls() {
 }
 
 /// The shipped locomotion policies walk Go2 (issue 15's check) and ANYmal B as built: on
-/// flat ground, commanded 0.5 m/s forward, neither falls within 6 s and the mean forward
-/// speed of the last 5 s is within 20 % of the command. (A1 walks 21.6 % fast at this step
+/// flat ground, commanded 0.5 m/s forward, neither falls within 6 s, the mean forward
+/// speed of the last 5 s is within 20 % of the command and the base walks at 0.8–1.1 of its
+/// standing height over the ground (Go2 0.89, ANYmal B 0.95: not crouched). (A1 walks 21.6 % fast at this step
 /// of the evaluation's physics, 4 × 0.005 s, and 17.7 % at the 2 × 0.01 s its policy trained
 /// at: README, "One physics for every policy".)
 #[test]
@@ -289,6 +290,7 @@ fn the_shipped_locomotion_policies_walk_the_named_robots_at_half_a_metre_per_sec
             let t = track(&mut policy, name, body, &spec).unwrap();
             assert_eq!(t.falls, 0, "{name}: {t:?}");
             assert!(t.mean_speed_error < 0.2, "{name}: {t:?}");
+            assert!((0.8..=1.1).contains(&t.mean_height_ratio), "{name}: {t:?}");
         }
     }
 }

@@ -54,8 +54,8 @@ enum Command {
     /// List the named robots: type, mass, footprint, limits and cameras.
     Robots,
     /// Measure how closely a quadruped locomotion policy follows forward velocity commands on
-    /// flat ground, rough ground, stairs and blocks: speed error, falls by cause and each
-    /// foot's swing height per named robot.
+    /// flat ground, rough ground, stairs and blocks: speed error, the base's height, falls by
+    /// cause and each foot's swing height per named robot.
     Track(track::Args),
     /// Redraw a run's learning curve from its metrics.csv.
     Curve(curve::Args),

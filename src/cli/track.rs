@@ -84,7 +84,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut rows: Vec<Tracking> = Vec::new();
     println!(
-        "{:<10} {:<11} {:>8} {:>12} {:>14} {:>11} {:>11} {:>6} {:>9} {}",
+        "{:<10} {:<11} {:>8} {:>12} {:>14} {:>11} {:>11} {:>12} {:>6} {:>9} {}",
         "robot",
         "ground",
         "episodes",
@@ -92,6 +92,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "speed error %",
         "speed/cmd",
         "|err| m/s",
+        "height/stand",
         "falls",
         "fall rate",
         Fall::ALL.map(Fall::name).join(" ") + "  swing peak cm FL FR RL RR"
@@ -123,7 +124,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let causes =
                 Fall::ALL.map(|c| format!("{:>w$}", t.falls_by_cause[&c], w = c.name().len()));
             println!(
-                "{:<10} {:<11} {:>8} {:>12} {:>14.1} {:>11.2} {:>11.3} {:>6} {:>8.1}% {}",
+                "{:<10} {:<11} {:>8} {:>12} {:>14.1} {:>11.2} {:>11.3} {:>12.2} {:>6} {:>8.1}% {}",
                 t.robot,
                 t.ground,
                 t.episodes,
@@ -131,6 +132,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 100.0 * t.mean_speed_error,
                 t.mean_speed_ratio,
                 t.mean_abs_error,
+                t.mean_height_ratio,
                 t.falls,
                 100.0 * t.fall_rate,
                 causes.join(" ")

@@ -3,8 +3,8 @@
 //! built: nominal gains, friction and mass, no pushes) gets one forward command drawn
 //! uniformly from a speed range, stands up to it for `settle_s`, and is measured for
 //! `measure_s`: the relative error of its mean forward speed, and whether it fell (base or
-//! knee on the ground, or tilted past 60°) before the end, what felled it, and how high each
-//! foot swung.
+//! knee on the ground, or tilted past 60°) before the end, what felled it, how high each
+//! foot swung and how high the base walked.
 
 use super::legs::protocol_sim;
 use crate::config::{SizeClass, TerrainKind};
@@ -58,6 +58,9 @@ pub struct Tracking {
     /// Mean |v̄_x − c|, m/s, and mean lateral speed |v̄_y|, m/s, over the same episodes.
     pub mean_abs_error: f32,
     pub mean_lateral: f32,
+    /// Mean over the same episodes and the measured steps of the base's height over the
+    /// ground beneath it ÷ the body's standing height: under 1 the gait walks crouched.
+    pub mean_height_ratio: f32,
     pub falls: usize,
     pub fall_rate: f32,
     /// The falls by what felled the body (`task::Fall`), every cause listed.
@@ -89,6 +92,7 @@ pub fn track(
         spec.ground,
     ));
     let body = policy.drives(&body);
+    let standing_height = body.standing_height();
     let mut env = QuadrupedEnv::new(&cfg, grid, Bodies::Named(body), false)?;
     let n = env.num_envs();
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -106,6 +110,7 @@ pub fn track(
     let mut fall: Vec<Option<Fall>> = vec![None; n];
     let mut ended = vec![false; n];
     let mut sum = vec![(0.0f32, 0.0f32); n];
+    let mut height = vec![0.0f32; n];
     let mut peak = vec![[0.0f32; LEGS]; n];
     let mut swings = [(0.0f32, 0usize); LEGS];
     for step in 0..steps {
@@ -135,6 +140,9 @@ pub fn track(
                 let v = pose.rotation.inverse() * env.sim(i).base_velocity().0;
                 sum[i].0 += v.x;
                 sum[i].1 += v.y;
+                let p = pose.translation;
+                let ground = env.grid().fields[env.field(i)].raster.height_at(p.x, p.y);
+                height[i] += p.z - ground;
             }
         }
     }
@@ -155,6 +163,7 @@ pub fn track(
         mean_speed_ratio: mean(&|i| vx(i) / commands[i]),
         mean_abs_error: mean(&|i| (vx(i) - commands[i]).abs()),
         mean_lateral: mean(&|i| (sum[i].1 / measured).abs()),
+        mean_height_ratio: mean(&|i| height[i] / measured / standing_height),
         falls,
         fall_rate: falls as f32 / n as f32,
         falls_by_cause,
