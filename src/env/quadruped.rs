@@ -461,6 +461,12 @@ impl QuadrupedEnv {
         s.foot_clearance(&self.ctx.grid.fields[s.field].raster, 0.0)
     }
 
+    /// Env `i`'s base height over the ground beneath its centre, m (the base-height reward's h).
+    pub fn base_height(&self, i: usize) -> f32 {
+        let s = &self.slots[i];
+        s.base_height(&self.ctx.grid.fields[s.field].raster)
+    }
+
     pub fn grid(&self) -> &HardGrid {
         &self.ctx.grid
     }
@@ -885,6 +891,12 @@ impl Slot {
         })
     }
 
+    /// The base's height over the ground beneath its centre, m.
+    fn base_height(&self, raster: &Raster) -> f32 {
+        let t = self.sim.base_pose().translation;
+        t.z - raster.height_at(t.x, t.y)
+    }
+
     /// Each knee's height over the ground beneath it less the foot radius, m: below zero the
     /// knee is on the ground (FL, FR, RL, RR).
     fn knee_clearance(&self, raster: &Raster) -> [f32; LEGS] {
@@ -940,13 +952,12 @@ impl Slot {
             };
         }
         self.contact = contact;
-        let t = pose.translation;
         let state = LocoState {
             command: self.command,
             lin_vel: (inv * v).to_array(),
             ang_vel: (inv * w).to_array(),
             gravity: (inv * Vector::new(0.0, 0.0, -1.0)).to_array(),
-            base_height: t.z - raster.height_at(t.x, t.y),
+            base_height: self.base_height(raster),
             height_target: b.standing_height(),
             torques: *self.sim.torques(),
             q: js.q,

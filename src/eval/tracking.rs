@@ -140,9 +140,7 @@ pub fn track(
                 let v = pose.rotation.inverse() * env.sim(i).base_velocity().0;
                 sum[i].0 += v.x;
                 sum[i].1 += v.y;
-                let p = pose.translation;
-                let ground = env.grid().fields[env.field(i)].raster.height_at(p.x, p.y);
-                height[i] += p.z - ground;
+                height[i] += env.base_height(i);
             }
         }
     }
