@@ -111,8 +111,8 @@ fn bad_locomotion_keys_are_refused_by_their_key() {
         ),
         (
             "heading",
-            "\naction_clip",
-            "\nheading = [-4.0, 0.0]\naction_clip",
+            "\nheading = [-3.14159, 3.14159]",
+            "\nheading = [-4.0, 0.0]",
             ["command.heading = [-4.0, 0.0]", "3.14159"],
         ),
     ] {

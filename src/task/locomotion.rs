@@ -424,6 +424,7 @@ mod tests {
         )
         .unwrap()
         .command;
+        cfg.heading = None;
         let mut a = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let mut b = a.clone();
         assert_eq!(sample_heading(&cfg, [0.5, 0.0, 0.0], &mut a), None);
